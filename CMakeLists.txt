@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+project(granlayer
+  VERSION 0.1.0
+  DESCRIPTION "Header-only C++20 library for simulating thin granular layers"
+  LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_library(granlayer INTERFACE)
+add_library(granlayer::granlayer ALIAS granlayer)
+target_compile_features(granlayer INTERFACE cxx_std_20)
+target_link_libraries(granlayer INTERFACE Eigen3::Eigen)
+file(GLOB_RECURSE granlayer_headers CONFIGURE_DEPENDS
+  "${CMAKE_CURRENT_SOURCE_DIR}/include/granlayer/*.hpp")
+target_sources(granlayer INTERFACE
+  FILE_SET HEADERS
+  BASE_DIRS "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  FILES ${granlayer_headers})
+
+# --- install and package -------------------------------------------------------------------
+install(TARGETS granlayer EXPORT granlayerTargets FILE_SET HEADERS)
+install(EXPORT granlayerTargets
+  NAMESPACE granlayer::
+  DESTINATION "${CMAKE_INSTALL_DATADIR}/cmake/granlayer")
+configure_package_config_file(cmake/granlayerConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/granlayerConfig.cmake"
+  INSTALL_DESTINATION "${CMAKE_INSTALL_DATADIR}/cmake/granlayer")
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/granlayerConfigVersion.cmake"
+  COMPATIBILITY SameMajorVersion
+  ARCH_INDEPENDENT)
+install(FILES
+  "${CMAKE_CURRENT_BINARY_DIR}/granlayerConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/granlayerConfigVersion.cmake"
+  DESTINATION "${CMAKE_INSTALL_DATADIR}/cmake/granlayer")
+
+# --- tests, benchmarks, examples: only when granlayer is the top-level project ----------------
+if(PROJECT_IS_TOP_LEVEL)
+  option(GRANLAYER_BUILD_TESTS "Build the granlayer tests" ON)
+  option(GRANLAYER_BUILD_BENCHMARKS "Build the granlayer benchmarks" ON)
+  option(GRANLAYER_BUILD_EXAMPLES "Build the granlayer examples" ON)
+
+  # Warnings for our own targets only; consumers of the INTERFACE target get none of this.
+  add_library(granlayer_warnings INTERFACE)
+  target_compile_options(granlayer_warnings INTERFACE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+
+  if(GRANLAYER_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+  if(GRANLAYER_BUILD_BENCHMARKS)
+    add_subdirectory(benchmarks)
+  endif()
+  if(GRANLAYER_BUILD_EXAMPLES)
+    add_subdirectory(examples)
+  endif()
+endif()

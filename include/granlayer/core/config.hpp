@@ -1,0 +1,15 @@
+#pragma once
+/// \file
+/// Compiler portability macros used throughout granlayer.
+
+/// Lets an empty policy member take no storage. MSVC spells the attribute differently.
+#if defined(_MSC_VER) && !defined(__clang__)
+#define GRANLAYER_NO_UNIQUE_ADDRESS [[msvc::no_unique_address]]
+#else
+#define GRANLAYER_NO_UNIQUE_ADDRESS [[no_unique_address]]
+#endif
+
+/// Library version, kept in step with the CMake project version.
+#define GRANLAYER_VERSION_MAJOR 0
+#define GRANLAYER_VERSION_MINOR 1
+#define GRANLAYER_VERSION_PATCH 0

@@ -1,0 +1,39 @@
+#pragma once
+/// \file
+/// Umbrella header: everything granlayer offers. Include single headers to compile less.
+
+#include "granlayer/core/config.hpp"
+#include "granlayer/core/error.hpp"
+#include "granlayer/core/random.hpp"
+#include "granlayer/core/types.hpp"
+
+#include "granlayer/geometry/close_packing.hpp"
+#include "granlayer/geometry/concepts.hpp"
+#include "granlayer/geometry/density.hpp"
+#include "granlayer/geometry/periodic_box.hpp"
+#include "granlayer/geometry/slab.hpp"
+
+#include "granlayer/store/concepts.hpp"
+#include "granlayer/store/fields.hpp"
+#include "granlayer/store/particle_store.hpp"
+
+#include "granlayer/neighbor/brute_force.hpp"
+#include "granlayer/neighbor/cell_grid.hpp"
+#include "granlayer/neighbor/concepts.hpp"
+#include "granlayer/neighbor/pairs_within.hpp"
+
+#include "granlayer/collision/concepts.hpp"
+#include "granlayer/collision/hard_sphere.hpp"
+
+#include "granlayer/forcing/concepts.hpp"
+#include "granlayer/forcing/none.hpp"
+
+#include "granlayer/dissipation/concepts.hpp"
+#include "granlayer/dissipation/inelastic.hpp"
+
+#include "granlayer/init/lattice_placement.hpp"
+#include "granlayer/init/random_placement.hpp"
+#include "granlayer/init/velocities.hpp"
+
+#include "granlayer/observe/psi8.hpp"
+#include "granlayer/observe/temperature.hpp"

@@ -1,0 +1,47 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One executable per test folder; Catch2's prebuilt main keeps each rebuild short.
+function(granlayer_test_executable name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE granlayer::granlayer granlayer_warnings Catch2::Catch2WithMain)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  catch_discover_tests(${name} PROPERTIES LABELS ${label})
+endfunction()
+
+file(GLOB unit_sources CONFIGURE_DEPENDS unit/*.cpp)
+granlayer_test_executable(granlayer_unit_tests unit ${unit_sources})
+
+file(GLOB static_sources CONFIGURE_DEPENDS static/*.cpp)
+granlayer_test_executable(granlayer_static_tests static ${static_sources})
+
+file(GLOB physics_sources CONFIGURE_DEPENDS physics/*.cpp)
+granlayer_test_executable(granlayer_physics_tests physics ${physics_sources})
+
+# Every public header compiles on its own: one generated translation unit per header.
+set(header_check_sources "")
+foreach(header IN LISTS granlayer_headers)
+  file(RELATIVE_PATH relative "${PROJECT_SOURCE_DIR}/include" "${header}")
+  string(MAKE_C_IDENTIFIER "${relative}" stem)
+  set(source "${CMAKE_CURRENT_BINARY_DIR}/header_check/${stem}.cpp")
+  file(CONFIGURE OUTPUT "${source}" CONTENT "#include \"${relative}\"\n#include \"${relative}\"\n")
+  list(APPEND header_check_sources "${source}")
+endforeach()
+add_library(granlayer_header_check OBJECT ${header_check_sources})
+target_link_libraries(granlayer_header_check PRIVATE granlayer::granlayer granlayer_warnings)
+
+# The installed package works for a separate project (find_package), and the source tree works
+# through add_subdirectory. Both configure, build and run a small consumer.
+add_test(NAME package.find_package
+  COMMAND "${CMAKE_COMMAND}"
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_find -DMODE=find_package
+    -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+    -P "${PROJECT_SOURCE_DIR}/test_package/run.cmake")
+add_test(NAME package.add_subdirectory
+  COMMAND "${CMAKE_COMMAND}"
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_subdir -DMODE=add_subdirectory
+    -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+    -P "${PROJECT_SOURCE_DIR}/test_package/run.cmake")
+set_tests_properties(package.find_package package.add_subdirectory PROPERTIES LABELS package)
