@@ -1,5 +1,146 @@
+// Positive and negative checks of every role's concept: the library's models satisfy them, and
+// types missing one requirement do not. All checks are compile-time; the TEST_CASEs only give
+// them names in the test report.
 #include <catch2/catch.hpp>
 
-#include "granlayer/core/random.hpp"
+#include "granlayer/collision/concepts.hpp"
+#include "granlayer/collision/hard_sphere.hpp"
+#include "granlayer/dissipation/concepts.hpp"
+#include "granlayer/dissipation/inelastic.hpp"
+#include "granlayer/forcing/concepts.hpp"
+#include "granlayer/forcing/none.hpp"
+#include "granlayer/geometry/concepts.hpp"
+#include "granlayer/geometry/periodic_box.hpp"
+#include "granlayer/geometry/slab.hpp"
+#include "granlayer/neighbor/brute_force.hpp"
+#include "granlayer/neighbor/cell_grid.hpp"
+#include "granlayer/neighbor/concepts.hpp"
+#include "granlayer/store/concepts.hpp"
+#include "granlayer/store/particle_store.hpp"
 
-TEST_CASE("placeholder static") { granlayer::Random r(1); CHECK(r.uniform() < 1.0); }
+using namespace granlayer;
+
+namespace {
+
+// A geometry without minimum_image.
+struct NoImageBox {
+  using scalar_type = double;
+  static constexpr std::array<bool, 3> periodic{true, true, true};
+  double diameter = 1;
+  void validate() const {}
+  Vec3<double> lengths() const { return Vec3<double>::Ones(); }
+  double volume() const { return 1; }
+  Vec3<double> wrap(const Vec3<double>& p) const { return p; }
+  bool contains_center(const Vec3<double>&) const { return true; }
+};
+
+// A store whose positions are not a Matrix3X.
+struct WrongPositions {
+  using scalar_type = double;
+  Index size() const { return 0; }
+  void resize(Index) {}
+  std::vector<double>& positions();
+  const std::vector<double>& positions() const;
+};
+
+// A neighbour structure that forgot the per-particle query.
+struct PairsOnly {
+  using scalar_type = double;
+  void rebuild(const Matrix3X<double>&) {}
+  template <class F>
+  void for_each_candidate_pair(F&&) const {}
+};
+
+// A linear spring-dashpot law, enough to exercise the contact-force concept.
+struct MockSpring {
+  using scalar_type = double;
+  ContactForce<double> pair_force(double overlap, const Vec3<double>& n, const Vec3<double>&) const {
+    return {overlap * n, Vec3<double>::Zero()};
+  }
+  ContactForce<double> wall_force(double overlap, const Vec3<double>& n, const Vec3<double>& v) const {
+    return pair_force(overlap, n, v);
+  }
+  double contact_time() const { return 1; }
+};
+struct SpringWithoutTime : MockSpring {
+  double contact_time() = delete;
+};
+
+// What an engine hands its policies.
+struct MockContext {
+  using scalar_type = double;
+  Random generator;
+  Index size() const { return 2; }
+  Vec3<double> velocity(Index) const { return Vec3<double>::Zero(); }
+  void kick(Index, const Vec3<double>&) {}
+  Random& random() { return generator; }
+};
+struct ContextWithoutKick {
+  using scalar_type = double;
+  Random generator;
+  Index size() const { return 2; }
+  Vec3<double> velocity(Index) const { return Vec3<double>::Zero(); }
+  Random& random() { return generator; }
+};
+
+struct WallOnlyForcing {
+  template <class C>
+  void after_wall_collision(C&, Index, int) {}
+};
+
+struct SinkWithoutFlag {
+  template <class C>
+  void after_energy_input(C&) {}
+};
+
+}  // namespace
+
+TEST_CASE("geometry concepts", "[static][concepts]") {
+  STATIC_REQUIRE(Geometry<Slab<double>>);
+  STATIC_REQUIRE(Geometry<Slab<float>>);
+  STATIC_REQUIRE(Geometry<PeriodicBox<double>>);
+  STATIC_REQUIRE(PlateGeometry<Slab<double>>);
+  STATIC_REQUIRE_FALSE(PlateGeometry<PeriodicBox<double>>);
+  STATIC_REQUIRE_FALSE(Geometry<NoImageBox>);
+  STATIC_REQUIRE_FALSE(Geometry<int>);
+}
+
+TEST_CASE("particle store concepts", "[static][concepts]") {
+  STATIC_REQUIRE(MovingParticles<HardSphereStore<double>>);
+  STATIC_REQUIRE(MovingParticles<HardSphereStore<float>>);
+  STATIC_REQUIRE_FALSE(SpinningParticles<HardSphereStore<double>>);
+  STATIC_REQUIRE(SpinningParticles<RoughSphereStore<double>>);
+  STATIC_REQUIRE(ParticleStorage<ParticleStore<double, field::Position>>);
+  STATIC_REQUIRE_FALSE(MovingParticles<ParticleStore<double, field::Position>>);
+  STATIC_REQUIRE_FALSE(ParticleStorage<WrongPositions>);
+}
+
+TEST_CASE("neighbour structure concepts", "[static][concepts]") {
+  STATIC_REQUIRE(NeighborStructure<CellGrid<double>>);
+  STATIC_REQUIRE(NeighborStructure<CellGrid<float>>);
+  STATIC_REQUIRE(NeighborStructure<BruteForcePairs<double>>);
+  STATIC_REQUIRE_FALSE(NeighborStructure<PairsOnly>);
+}
+
+TEST_CASE("collision model concepts", "[static][concepts]") {
+  STATIC_REQUIRE(ImpulsiveCollision<HardSphereCollision<double>>);
+  STATIC_REQUIRE(ImpulsiveCollision<HardSphereCollision<float>>);
+  STATIC_REQUIRE_FALSE(ContactForceModel<HardSphereCollision<double>>);
+  STATIC_REQUIRE(ContactForceModel<MockSpring>);
+  STATIC_REQUIRE_FALSE(ImpulsiveCollision<MockSpring>);
+  STATIC_REQUIRE(CollisionModel<MockSpring>);
+  STATIC_REQUIRE(CollisionModel<HardSphereCollision<double>>);
+  STATIC_REQUIRE_FALSE(ContactForceModel<SpringWithoutTime>);
+  STATIC_REQUIRE_FALSE(CollisionModel<int>);
+}
+
+TEST_CASE("forcing and dissipation concepts", "[static][concepts]") {
+  STATIC_REQUIRE(KickContext<MockContext>);
+  STATIC_REQUIRE_FALSE(KickContext<ContextWithoutKick>);
+  STATIC_REQUIRE(EventForcing<NoForcing, MockContext>);
+  STATIC_REQUIRE(StepForcing<NoForcing, MockContext>);
+  STATIC_REQUIRE_FALSE(EventForcing<WallOnlyForcing, MockContext>);
+  STATIC_REQUIRE_FALSE(EventForcing<NoForcing, ContextWithoutKick>);
+  STATIC_REQUIRE(DissipationPolicy<InelasticCollisions, MockContext>);
+  STATIC_REQUIRE_FALSE(DissipationPolicy<SinkWithoutFlag, MockContext>);
+}

@@ -1,0 +1,50 @@
+// "Only the effects a scene calls for", in bytes: a store without rotation holds no spin
+// array, and the empty policies of a scene without forcing take no space in the object that
+// holds them.
+#include <catch2/catch.hpp>
+
+#include <type_traits>
+
+#include "granlayer/core/config.hpp"
+#include "granlayer/dissipation/inelastic.hpp"
+#include "granlayer/forcing/none.hpp"
+#include "granlayer/store/particle_store.hpp"
+
+using namespace granlayer;
+
+namespace {
+
+template <class T>
+concept HasSpinAccessor = requires(T t) { t.angular_velocities(); };
+
+// How an engine holds its policies: each role a distinct empty type, so they can all share the
+// address of the first real member.
+struct ComposedWithEmptyPolicies {
+  GRANLAYER_NO_UNIQUE_ADDRESS NoForcing forcing;
+  GRANLAYER_NO_UNIQUE_ADDRESS InelasticCollisions dissipation;
+  double clock = 0;
+};
+
+}  // namespace
+
+TEST_CASE("a store without rotation has no spin array", "[static][sizeof]") {
+  using Smooth = ParticleStore<double, field::Position, field::Velocity>;
+  using Rough = ParticleStore<double, field::Position, field::Velocity, field::AngularVelocity>;
+  STATIC_REQUIRE_FALSE(HasSpinAccessor<Smooth>);
+  STATIC_REQUIRE(HasSpinAccessor<Rough>);
+  STATIC_REQUIRE_FALSE(Smooth::has<field::AngularVelocity>);
+  // One Eigen 3×N matrix more, and nothing else.
+  STATIC_REQUIRE(sizeof(Rough) == sizeof(Smooth) + sizeof(Matrix3X<double>));
+  STATIC_REQUIRE(Rough::bytes_per_particle - Smooth::bytes_per_particle == 3 * sizeof(double));
+}
+
+TEST_CASE("empty policies cost no storage", "[static][sizeof]") {
+  STATIC_REQUIRE(std::is_empty_v<NoForcing>);
+  STATIC_REQUIRE(std::is_empty_v<InelasticCollisions>);
+  STATIC_REQUIRE(sizeof(ComposedWithEmptyPolicies) == sizeof(double));
+}
+
+TEST_CASE("float stores take half the memory per particle", "[static][sizeof]") {
+  STATIC_REQUIRE(2 * HardSphereStore<float>::bytes_per_particle ==
+                 HardSphereStore<double>::bytes_per_particle);
+}
