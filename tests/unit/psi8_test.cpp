@@ -165,7 +165,7 @@ TEST_CASE("Psi8 in float precision agrees with double", "[psi8][float]") {
   CHECK_THAT(in_float.mean_magnitude, WithinAbs(in_double.mean_magnitude, 1e-5));
 }
 
-TEST_CASE("spheres without neighbours contribute zero; empty input gives zero", "[psi8]") {
+TEST_CASE("spheres without neighbours contribute zero, empty input gives zero", "[psi8]") {
   const Slab<> slab{.lx = 20, .ly = 20, .height = 1.75};
   Matrix3X<double> p(3, 3);
   p.col(0) = Vec3<double>(1, 1, 1);

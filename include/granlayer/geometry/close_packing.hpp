@@ -34,7 +34,7 @@ namespace granlayer {
 /// The densest structure found for a gap, and its density ρ = N σ³ / (L² H).
 struct ClosePacking {
   double density = 0;  ///< N σ³ / (A H) at close packing.
-  std::string structure;  ///< Name of the densest structure, e.g. "2R (rhombic bilayer)".
+  std::string structure;  ///< Name of the densest structure, e.g. "2R (rhombic layers)".
 };
 
 /// Close packing of a slab whose plate-to-plate distance is `gap` (in units of the diameter,
@@ -62,7 +62,9 @@ inline ClosePacking slab_close_packing(double gap) {
     const double a_square = std::max(1.0, std::numbers::sqrt2 * s);
     consider(k / (a_square * a_square), n + "S (square layers)");
 
-    if (s <= std::numbers::sqrt2 / 2) {
+    // At θ = 60° the rhombic layer is the triangular one with the other layer over bond
+    // midpoints: never denser than the triangular stacking, so it is left to that candidate.
+    if (s <= std::numbers::sqrt2 / 2 && s > 0.5) {
       const double theta = std::max(std::numbers::pi / 3, 2 * std::asin(s));
       consider(k / std::sin(theta), n + "R (rhombic layers)");
     }

@@ -13,13 +13,15 @@ S nearest_image(S d, S length) {
   return d - length * std::round(d / length);
 }
 
-/// `x` folded into [0, length). The second test catches `x` a rounding error below a multiple of
-/// `length`, which `x − length·floor(x/length)` would map onto `length` itself.
+/// `x` folded into [0, length). `std::fmod` is exact, so no rounding error enters for any
+/// finite `x` (a formula with floor(x / length) overflows for |x| near the largest double).
+/// Adding `length` to a tiny negative remainder can round up to `length` itself; that case
+/// folds to 0.
 template <class S>
 S fold_into_box(S x, S length) {
-  S folded = x - length * std::floor(x / length);
-  if (folded >= length) folded -= length;
-  if (folded < S(0)) folded = S(0);
+  S folded = std::fmod(x, length);
+  if (folded < S(0)) folded += length;
+  if (folded >= length) folded = S(0);
   return folded;
 }
 

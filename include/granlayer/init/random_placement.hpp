@@ -27,7 +27,8 @@ struct RandomPlacementOptions {
 };
 
 /// `n` sphere centres placed uniformly at random in `geometry` with no two closer than the
-/// diameter. Throws ParameterError for invalid input and RuntimeError, naming the sphere it
+/// diameter. Periodic sides must be at least two diameters long (the insertion grid's cells are
+/// one diameter). Throws ParameterError for invalid input and RuntimeError, naming the sphere it
 /// stopped at, when insertion cannot place them all.
 template <Geometry G>
 Matrix3X<typename G::scalar_type> random_placement(const G& geometry, Index n, Random& random,
