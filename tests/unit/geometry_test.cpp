@@ -234,7 +234,7 @@ TEST_CASE("PeriodicBox: minimum_image is the shortest image along all three axes
   }
 }
 
-TEST_CASE("Slab: wrap folds x and y into (0, L) for awkward values and leaves z alone",
+TEST_CASE("Slab: wrap folds x and y into 0 <= x < L for awkward values and leaves z alone",
           "[geometry][slab]") {
   const double length = 40;
   const Slab<> s{.lx = length, .ly = 1.75, .height = 1.75, .diameter = 1};
@@ -281,19 +281,17 @@ TEST_CASE("Slab: wrap folds x and y into (0, L) for awkward values and leaves z 
   }
 }
 
-TEST_CASE("Slab: wrap of the most negative double stays in (0, L)",
+TEST_CASE("Slab: wrap of the most negative double stays in 0 <= x < L",
           "[geometry][slab]") {
-  // Known failure (reported, not fixed here): for x = -DBL_MAX and L = 1.75, L * floor(x / L)
-  // overflows to -inf in fold_into_box, so x - (-inf) = +inf and wrap returns inf. Only
-  // positions near the overflow limit are affected; every |x| <= 1e300 tested above folds
-  // correctly.
+  // A floor-based fold, x - L*floor(x/L), overflows here (L*floor(x/L) = -inf, giving +inf);
+  // fold_into_box uses the exact fmod remainder instead.
   const Slab<> s{.lx = 1.75, .ly = 1.75, .height = 1.75, .diameter = 1};
   const double x = -std::numeric_limits<double>::max();
   const Vec3d w = s.wrap(Vec3d(x, 0, 1));
   check_folded(x, w.x(), s.lx);
 }
 
-TEST_CASE("PeriodicBox: wrap folds all three axes into (0, L)", "[geometry][periodic_box]") {
+TEST_CASE("PeriodicBox: wrap folds all three axes into 0 <= x < L", "[geometry][periodic_box]") {
   const PeriodicBox<> b{.lx = 3, .ly = 0.1, .lz = 44, .diameter = 0.05};
   const std::vector<double> awkward{-1e-17, 3.0, 0.1, 44.0, -44.0, 16.5, -1e20, 1e18, -1e-300};
   for (const double x : awkward) {

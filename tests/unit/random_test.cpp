@@ -128,7 +128,7 @@ TEST_CASE("Random: uniform() is the top 53 bits of the raw output times 2^-53", 
   }
 }
 
-TEST_CASE("Random: uniform() lies in (0, 1) with mean 1/2 and variance 1/12", "[random]") {
+TEST_CASE("Random: uniform() lies in 0 <= u < 1 with mean 1/2 and variance 1/12", "[random]") {
   // U(0,1): mean 1/2, variance 1/12, E[(u-1/2)^4] = 1/80. With n draws the sample mean has
   // sd sqrt(1/(12 n)) and the sample variance (about the known mean) has
   // sd sqrt((1/80 - 1/144)/n) = sqrt(1/(180 n)). Allow 5 sd.
@@ -153,7 +153,7 @@ TEST_CASE("Random: uniform() lies in (0, 1) with mean 1/2 and variance 1/12", "[
 
 }
 
-TEST_CASE("Random: uniform(lo, hi) lies in (lo, hi) with mean (lo + hi)/2", "[random]") {
+TEST_CASE("Random: uniform(lo, hi) lies in lo <= u < hi with mean (lo + hi)/2", "[random]") {
   // U(lo, hi): mean (lo + hi)/2, sd (hi - lo)/sqrt(12); sample mean within 5 sd/sqrt(n).
   Random r(8, 1);
   const double lo = -3.0;
@@ -170,7 +170,7 @@ TEST_CASE("Random: uniform(lo, hi) lies in (lo, hi) with mean (lo + hi)/2", "[ra
   CHECK_THAT(sum / n, WithinAbs(1.0, 5 * (hi - lo) / std::sqrt(12.0 * n)));
 }
 
-TEST_CASE("Random: below(n) is uniform on (0, n) for small n (chi-square)", "[random]") {
+TEST_CASE("Random: below(n) is uniform on 0 <= k < n for small n (chi-square)", "[random]") {
   // Pearson's statistic X^2 = sum (O - E)^2 / E over the n outcomes is chi-square with n - 1
   // degrees of freedom for an unbiased generator. Thresholds: the 1e-6 upper quantiles of the
   // chi-square distribution (computed from the regularised incomplete gamma function; for 1 dof it
