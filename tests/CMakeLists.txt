@@ -18,6 +18,10 @@ granlayer_test_executable(granlayer_static_tests static ${static_sources})
 file(GLOB physics_sources CONFIGURE_DEPENDS physics/*.cpp)
 granlayer_test_executable(granlayer_physics_tests physics ${physics_sources})
 
+# Long physics validations: their own label, left out of the default suite (ctest --preset long).
+file(GLOB long_sources CONFIGURE_DEPENDS long/*.cpp)
+granlayer_test_executable(granlayer_long_tests long ${long_sources})
+
 # Every public header compiles on its own: one generated translation unit per header.
 set(header_check_sources "")
 foreach(header IN LISTS granlayer_headers)

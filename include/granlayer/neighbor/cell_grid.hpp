@@ -64,7 +64,7 @@ class CellGrid {
         const S cells = std::floor(length / min_cell_size);
         count = cells > S(max_cells) ? int(max_cells) : std::max(1, static_cast<int>(cells));
       }
-      if (periodic_[axis] && count < 2) {
+      if (split && periodic_[axis] && count < 2) {
         const std::string name = axis_names[axis];
         throw ParameterError(name, "granlayer: parameter '" + name + "' = " +
                                        detail::format_value(length) +

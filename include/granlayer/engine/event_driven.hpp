@@ -1,0 +1,614 @@
+#pragma once
+/// \file
+/// The event-driven hard-sphere engine: exact ballistic flight between instantaneous events.
+///
+/// Each sphere has one scheduled event, the earliest of: a collision with a sphere in its own or
+/// an adjacent cell, a plate collision (slab only) and leaving its cell. The queue orders spheres
+/// by that time. Positions are *lazy*: a sphere's position is stored at its own local time and
+/// advanced only when it takes part in an event. Every velocity change bumps the sphere's event
+/// counter, so a predicted collision whose partner has changed course since is recognised as
+/// stale when it comes due and is re-predicted instead.
+///
+/// Robustness rules:
+///  - a pair found touching or overlapping (by rounding) while approaching collides at once, so
+///    no pair tunnels (free_flight.hpp);
+///  - two spheres that just collided with each other, and have not changed course since, are not
+///    re-tested against each other: in free flight they can only recede, and skipping the test
+///    is what keeps rounding from making them collide twice at the same instant;
+///  - cells are slightly larger than the diameter, so a position a rounding error outside its
+///    cell still finds every sphere it can touch;
+///  - the clock is rebased every `rebase_interval` events: all local times are measured from the
+///    last rebase, so the run's length does not erode the precision of event times;
+///  - inelastic collapse: with the TC model (Luding & McNamara 1998) a collision within
+///    `tc_duration` of either sphere's previous collision is elastic, which bounds the collision
+///    rate of a collapsing cluster.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "granlayer/collision/hard_sphere.hpp"
+#include "granlayer/core/config.hpp"
+#include "granlayer/core/error.hpp"
+#include "granlayer/core/random.hpp"
+#include "granlayer/core/types.hpp"
+#include "granlayer/dissipation/inelastic.hpp"
+#include "granlayer/engine/event_queue.hpp"
+#include "granlayer/engine/free_flight.hpp"
+#include "granlayer/forcing/none.hpp"
+#include "granlayer/geometry/concepts.hpp"
+#include "granlayer/neighbor/cell_grid.hpp"
+#include "granlayer/neighbor/pairs_within.hpp"
+#include "granlayer/observe/collisional_pressure.hpp"
+
+namespace granlayer {
+
+/// Settings of the event-driven engine that are not physics.
+struct EventDrivenOptions {
+  /// TC model duration (engine time units, >= 0; 0 switches it off): a collision within this
+  /// time of either sphere's previous collision is elastic.
+  double tc_duration = 0;
+  /// Events between clock rebases, >= 1.
+  std::int64_t rebase_interval = std::int64_t(1) << 22;
+};
+
+/// What happened in a run so far.
+struct EventCounts {
+  std::int64_t collisions = 0;       ///< sphere–sphere collisions
+  std::int64_t wall_collisions = 0;  ///< sphere–plate collisions
+  std::int64_t cell_crossings = 0;
+  std::int64_t stale = 0;            ///< predictions found out of date when due
+  std::int64_t elastic_by_tc = 0;    ///< collisions made elastic by the TC model
+  /// Every event taken from the queue.
+  [[nodiscard]] std::int64_t events() const {
+    return collisions + wall_collisions + cell_crossings + stale;
+  }
+};
+
+/// Smooth hard spheres of unit mass in `G` (Slab or PeriodicBox, double precision), with a
+/// forcing and a dissipation policy, an observer that is told of every velocity change (e.g.
+/// CollisionalPressure; NoObserver costs nothing), and the event queue `Queue`.
+template <Geometry G, class Forcing = NoForcing, class Dissipation = InelasticCollisions,
+          class Observer = NoObserver, ParticleEventQueue Queue = IndexedHeap<4>>
+  requires std::same_as<typename G::scalar_type, double>
+class EventDrivenEngine {
+ public:
+  using Collision = HardSphereCollision<double>;
+
+  /// Starts from `positions` and `velocities` (3 × N each; positions must not overlap) at time 0.
+  /// Throws ParameterError for invalid parameters, sizes or a box under three diameters.
+  EventDrivenEngine(const G& geometry, const Matrix3X<double>& positions,
+                    const Matrix3X<double>& velocities, Collision collision = {},
+                    EventDrivenOptions options = {}, Forcing forcing = {},
+                    Dissipation dissipation = {}, std::uint64_t seed = 1)
+      : geometry_(geometry),
+        collision_(collision),
+        options_(options),
+        forcing_(forcing),
+        dissipation_(dissipation),
+        random_(seed),
+        queue_(positions.cols()) {
+    geometry_.validate();
+    collision_.validate();
+    require_in_range("tc_duration", options_.tc_duration, 0.0, std::numeric_limits<double>::max(),
+                     "[0, inf)");
+    require_in_range<std::int64_t>("rebase_interval", options_.rebase_interval, 1,
+                                   std::numeric_limits<std::int64_t>::max(), "[1, 2^63)");
+    if (velocities.cols() != positions.cols()) {
+      throw ParameterError("velocities", "granlayer: 'velocities' has " +
+                                             std::to_string(velocities.cols()) +
+                                             " columns; it must have one per sphere (" +
+                                             std::to_string(positions.cols()) + ")");
+    }
+    setup_cells();
+    const Index n = positions.cols();
+    spheres_.assign(std::size_t(n), Sphere{});
+    last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
+    events_.assign(std::size_t(n), Event{});
+    cell_.assign(std::size_t(n), 0);
+    next_in_cell_.assign(std::size_t(n), -1);
+    previous_in_cell_.assign(std::size_t(n), -1);
+    for (Index i = 0; i < n; ++i) {
+      Vec3<double> p = geometry_.wrap(positions.col(i).eval());
+      if (!geometry_.contains_center(p) || !p.allFinite() || !velocities.col(i).allFinite()) {
+        throw ParameterError("positions", "granlayer: sphere " + std::to_string(i) +
+                                              " starts outside the box or with a non-finite "
+                                              "position or velocity");
+      }
+      sphere(i).r = p;
+      sphere(i).v = velocities.col(i);
+      insert_into_cell(i, cell_index_of(p));
+    }
+    for (Index i = 0; i < n; ++i) predict(i);
+    start_measurement();
+  }
+
+  /// Restarts the observer's averages now (call after equilibration).
+  void start_measurement() {
+    if constexpr (Observer::active) {
+      Vec3<double> squares = Vec3<double>::Zero();
+      for (const Sphere& s : spheres_) squares += s.v.cwiseProduct(s.v);
+      observer_.start(time(), squares);
+    }
+  }
+
+  /// The observer, with what it has accumulated.
+  [[nodiscard]] Observer& observer() { return observer_; }
+  [[nodiscard]] const Observer& observer() const { return observer_; }
+
+  /// Runs until `count` more sphere–sphere collisions have happened (or no event is left).
+  void run_collisions(std::int64_t count) {
+    const std::int64_t target = counts_.collisions + count;
+    while (counts_.collisions < target && step()) {
+    }
+  }
+
+  /// Runs until simulated time `t` (absolute); spheres are synchronised to `t` afterwards.
+  void run_until(double t) {
+    while (true) {
+      const ScheduledEvent next = queue_.next();
+      if (next.particle == no_particle || offset_ + next.time > t) break;
+      step();
+    }
+    clock_ = std::max(clock_, t - offset_);
+  }
+
+  /// Takes one event from the queue and carries it out; false when no event is left.
+  bool step() {
+    const ScheduledEvent next = queue_.next();
+    if (next.particle == no_particle) return false;
+    clock_ = next.time;
+    const Index i = next.particle;
+    const Event event = events_[std::size_t(i)];
+    switch (event.kind) {
+      case EventKind::collision: {
+        const Index j = event.partner;
+        if (sphere(j).counter != event.partner_counter) {
+          ++counts_.stale;
+          predict(i);
+        } else {
+          collide(i, j);
+        }
+        break;
+      }
+      case EventKind::plate:
+        hit_plate(i, event.partner);
+        break;
+      case EventKind::cell_exit:
+        cross_cell(i, event.partner);
+        break;
+      case EventKind::none:
+        queue_.cancel(i);
+        break;
+    }
+    if (++events_since_rebase_ >= options_.rebase_interval) rebase_clock();
+    return true;
+  }
+
+  /// Simulated time since the start.
+  [[nodiscard]] double time() const { return offset_ + clock_; }
+  [[nodiscard]] Index size() const { return Index(spheres_.size()); }
+  [[nodiscard]] const EventCounts& counts() const { return counts_; }
+  [[nodiscard]] const G& geometry() const { return geometry_; }
+
+  /// Positions at the current time, folded into the box.
+  [[nodiscard]] Matrix3X<double> positions() const {
+    Matrix3X<double> p(3, size());
+    for (Index i = 0; i < size(); ++i) p.col(i) = geometry_.wrap(position_now(i));
+    return p;
+  }
+  /// Velocities (current: velocities change only at events).
+  [[nodiscard]] Matrix3X<double> velocities() const {
+    Matrix3X<double> v(3, size());
+    for (Index i = 0; i < size(); ++i) v.col(i) = sphere(i).v;
+    return v;
+  }
+
+  /// Σ |v|²/2 (unit mass).
+  [[nodiscard]] double kinetic_energy() const {
+    double sum = 0;
+    for (const Sphere& s : spheres_) sum += s.v.squaredNorm();
+    return 0.5 * sum;
+  }
+  /// Σ v (unit mass).
+  [[nodiscard]] Vec3<double> momentum() const {
+    Vec3<double> sum = Vec3<double>::Zero();
+    for (const Sphere& s : spheres_) sum += s.v;
+    return sum;
+  }
+
+  /// Largest overlap σ − |r_ij| over all pairs now (0 if none), in length units.
+  [[nodiscard]] double max_overlap() const {
+    const Matrix3X<double> p = positions();
+    CellGrid<double> grid(geometry_, geometry_.diameter);
+    grid.rebuild(p);
+    double worst = 0;
+    for_each_pair_within(grid, geometry_, p, geometry_.diameter,
+                         [&](Index, Index, const Vec3<double>&, double r2) {
+                           worst = std::max(worst, geometry_.diameter - std::sqrt(r2));
+                         });
+    return worst;
+  }
+
+  /// Checks the engine's own bookkeeping: every sphere inside the walls (to `tolerance`) and
+  /// in the cell its position says, no overlap beyond `tolerance`, every sphere scheduled no
+  /// earlier than now. Throws RuntimeError naming the first violation. O(N); for tests and
+  /// debug builds.
+  void check_invariants(double tolerance = 1e-9) const {
+    for (Index i = 0; i < size(); ++i) {
+      const Vec3<double> p = position_now(i);
+      if constexpr (PlateGeometry<G>) {
+        if (p.z() < geometry_.z_min() - tolerance || p.z() > geometry_.z_max() + tolerance) {
+          fail("sphere " + std::to_string(i) + " is outside the plates");
+        }
+      }
+      const std::array<int, 3> at = cell_coordinates(cell_[std::size_t(i)]);
+      for (int a = 0; a < 3; ++a) {
+        const double lo = at[std::size_t(a)] * cell_length_[a] - tolerance;
+        const double hi = (at[std::size_t(a)] + 1) * cell_length_[a] + tolerance;
+        if (p[a] < lo || p[a] > hi) {
+          fail("sphere " + std::to_string(i) + " is outside its cell along axis " + std::to_string(a));
+        }
+      }
+      if (queue_.time_of(i) < clock_) fail("sphere " + std::to_string(i) + " has an event in the past");
+    }
+    const double overlap = max_overlap();
+    if (overlap > tolerance) fail("spheres overlap by " + detail::format_value(overlap));
+  }
+
+ private:
+  enum class EventKind : std::uint8_t { none, collision, plate, cell_exit };
+
+  // Everything a prediction reads of a neighbour, in one 64-byte cache line.
+  struct alignas(64) Sphere {
+    Vec3<double> r = Vec3<double>::Zero();  // position at `time`
+    double time = 0;                        // the sphere's local time (since the last rebase)
+    Vec3<double> v = Vec3<double>::Zero();
+    std::uint32_t counter = 0;              // bumped at every velocity change
+    std::int32_t last_partner = -1;         // last collision partner, -1 after any other change
+  };
+  static_assert(sizeof(Sphere) == 64);
+  struct Event {
+    EventKind kind = EventKind::none;
+    std::int32_t partner = -1;          // collision: the other sphere; plate: 0/1; cell: direction code
+    std::uint32_t partner_counter = 0;  // collision: partner's counter when predicted
+  };
+
+  /// The engine's view for forcing and dissipation policies (KickContext).
+  class View {
+   public:
+    using scalar_type = double;
+    explicit View(EventDrivenEngine& engine) : engine_(engine) {}
+    [[nodiscard]] Index size() const { return engine_.size(); }
+    [[nodiscard]] Vec3<double> velocity(Index i) const { return engine_.sphere(i).v; }
+    void kick(Index i, const Vec3<double>& dv) { engine_.kick(i, dv); }
+    Random& random() { return engine_.random_; }
+
+   private:
+    EventDrivenEngine& engine_;
+  };
+
+  [[noreturn]] static void fail(const std::string& what) {
+    throw RuntimeError("granlayer: event-driven engine invariant violated: " + what);
+  }
+
+  void setup_cells() {
+    // Cells a hair larger than σ: a position a rounding error outside its cell must still have
+    // every sphere it can touch in the adjacent cells.
+    const double size = geometry_.diameter * (1.0 + 1e-9);
+    const Vec3<double> lengths = geometry_.lengths();
+    static constexpr std::array<const char*, 3> names{"lx", "ly", "lz"};
+    for (int a = 0; a < 3; ++a) {
+      int n = std::max(1, static_cast<int>(std::floor(lengths[a] / size)));
+      if (G::periodic[std::size_t(a)] && n < 3) {
+        throw ParameterError(names[std::size_t(a)],
+                             std::string("granlayer: parameter '") + names[std::size_t(a)] +
+                                 "' = " + detail::format_value(lengths[a]) +
+                                 " is too small for the event-driven engine; allowed: >= 3 "
+                                 "diameters (three cells)");
+      }
+      n = std::min(n, 1 << 20);
+      counts_per_axis_[std::size_t(a)] = n;
+      cell_length_[a] = lengths[a] / n;
+    }
+    const Index cells = Index(counts_per_axis_[0]) * counts_per_axis_[1] * counts_per_axis_[2];
+    if (cells > (Index(1) << 26)) {
+      throw ParameterError("lx", "granlayer: the box needs more than 2^26 cells");
+    }
+    cell_head_.assign(std::size_t(cells), -1);
+    // Stencil: for each cell, its neighbours and the periodic shift that brings a neighbour's
+    // positions next to this cell's.
+    stencil_start_.assign(std::size_t(cells) + 1, 0);
+    stencil_.clear();
+    for (Index c = 0; c < cells; ++c) {
+      const std::array<int, 3> at = cell_coordinates(c);
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::array<int, 3> offset{dx, dy, dz};
+            std::array<int, 3> to{};
+            Vec3<double> shift = Vec3<double>::Zero();
+            bool inside = true;
+            for (int a = 0; a < 3; ++a) {
+              const int n = counts_per_axis_[std::size_t(a)];
+              to[std::size_t(a)] = at[std::size_t(a)] + offset[std::size_t(a)];
+              if (to[std::size_t(a)] < 0 || to[std::size_t(a)] >= n) {
+                if (!G::periodic[std::size_t(a)]) {
+                  inside = false;
+                  break;
+                }
+                shift[a] = to[std::size_t(a)] < 0 ? -lengths[a] : lengths[a];
+                to[std::size_t(a)] = (to[std::size_t(a)] + n) % n;
+              }
+            }
+            if (!inside) continue;
+            stencil_.push_back({std::int32_t(flat_cell(to)), shift});
+          }
+        }
+      }
+      stencil_start_[std::size_t(c) + 1] = std::int32_t(stencil_.size());
+    }
+  }
+
+  [[nodiscard]] std::array<int, 3> cell_coordinates(Index c) const {
+    return {int(c % counts_per_axis_[0]), int((c / counts_per_axis_[0]) % counts_per_axis_[1]),
+            int(c / (Index(counts_per_axis_[0]) * counts_per_axis_[1]))};
+  }
+  [[nodiscard]] Index flat_cell(const std::array<int, 3>& at) const {
+    return at[0] + Index(counts_per_axis_[0]) * (at[1] + Index(counts_per_axis_[1]) * at[2]);
+  }
+  [[nodiscard]] Index cell_index_of(const Vec3<double>& p) const {
+    std::array<int, 3> at{};
+    for (int a = 0; a < 3; ++a) {
+      at[std::size_t(a)] = std::clamp(static_cast<int>(p[a] / cell_length_[a]), 0,
+                                      counts_per_axis_[std::size_t(a)] - 1);
+    }
+    return flat_cell(at);
+  }
+
+  void insert_into_cell(Index i, Index c) {
+    const std::int32_t head = cell_head_[std::size_t(c)];
+    next_in_cell_[std::size_t(i)] = head;
+    previous_in_cell_[std::size_t(i)] = -1;
+    if (head >= 0) previous_in_cell_[std::size_t(head)] = std::int32_t(i);
+    cell_head_[std::size_t(c)] = std::int32_t(i);
+    cell_[std::size_t(i)] = std::int32_t(c);
+  }
+  void remove_from_cell(Index i) {
+    const std::int32_t next = next_in_cell_[std::size_t(i)];
+    const std::int32_t previous = previous_in_cell_[std::size_t(i)];
+    if (previous >= 0) {
+      next_in_cell_[std::size_t(previous)] = next;
+    } else {
+      cell_head_[std::size_t(cell_[std::size_t(i)])] = next;
+    }
+    if (next >= 0) previous_in_cell_[std::size_t(next)] = previous;
+  }
+
+  [[nodiscard]] Sphere& sphere(Index i) { return spheres_[std::size_t(i)]; }
+  [[nodiscard]] const Sphere& sphere(Index i) const { return spheres_[std::size_t(i)]; }
+
+  [[nodiscard]] Vec3<double> position_now(Index i) const {
+    const Sphere& s = sphere(i);
+    return s.r + s.v * (clock_ - s.time);
+  }
+  void bring_to_now(Index i) {
+    Sphere& s = sphere(i);
+    s.r += s.v * (clock_ - s.time);
+    s.time = clock_;
+  }
+
+  // Finds sphere i's earliest event from now and schedules it. i must be at the current time.
+  void predict(Index i) {
+    bring_to_now(i);
+    const Vec3<double> ri = sphere(i).r;
+    const Vec3<double> vi = sphere(i).v;
+    double best = free_flight::never;
+    Event event;
+
+    if constexpr (PlateGeometry<G>) {
+      int plate = -1;
+      const double t = free_flight::plate_collision_time(ri.z(), vi.z(), geometry_.z_min(),
+                                                         geometry_.z_max(), plate);
+      if (t < best) {
+        best = t;
+        event = {EventKind::plate, plate, 0};
+      }
+    }
+
+    const std::array<int, 3> at = cell_coordinates(cell_[std::size_t(i)]);
+    for (int a = 0; a < 3; ++a) {
+      if (counts_per_axis_[std::size_t(a)] == 1) continue;  // a single cell spans the axis
+      int direction = 0;
+      const double lo = at[std::size_t(a)] * cell_length_[a];
+      const double t = free_flight::exit_time(ri[a], vi[a], lo, lo + cell_length_[a], direction);
+      if (t < best) {
+        best = t;
+        event = {EventKind::cell_exit, 2 * a + (direction > 0 ? 1 : 0), 0};
+      }
+    }
+
+    const double contact = geometry_.diameter;
+    const std::int32_t excluded = sphere(i).last_partner;
+    const Index c = cell_[std::size_t(i)];
+    for (std::int32_t k = stencil_start_[std::size_t(c)]; k < stencil_start_[std::size_t(c) + 1];
+         ++k) {
+      const StencilEntry& neighbour = stencil_[std::size_t(k)];
+      for (std::int32_t j = cell_head_[std::size_t(neighbour.cell)]; j >= 0;
+           j = next_in_cell_[std::size_t(j)]) {
+        if (j == i) continue;
+        const Sphere& other = spheres_[std::size_t(j)];
+        if (j == excluded && other.last_partner == std::int32_t(i)) continue;
+        const Vec3<double> rj = other.r + other.v * (clock_ - other.time) + neighbour.shift;
+        const double t = free_flight::pair_collision_time(ri - rj, vi - other.v, contact, best);
+        if (t < best) {
+          best = t;
+          event = {EventKind::collision, j, other.counter};
+        }
+      }
+    }
+    events_[std::size_t(i)] = event;
+    if (event.kind == EventKind::none) {
+      queue_.cancel(i);
+    } else {
+      queue_.schedule(i, clock_ + best);
+    }
+  }
+
+  void collide(Index i, Index j) {
+    bring_to_now(i);
+    bring_to_now(j);
+    // The image of j next to i: positions are kept inside their cells, so the minimum image
+    // is the right one (the box is at least three diameters).
+    Sphere& a = sphere(i);
+    Sphere& b = sphere(j);
+    const Vec3<double> rij = geometry_.minimum_image((a.r - b.r).eval());
+    const Vec3<double> n = rij.normalized();
+    const Vec3<double> vij = a.v - b.v;
+    Vec3<double> dv;
+    const bool tc_elastic = options_.tc_duration > 0 &&
+                            (clock_ - last_collision_[std::size_t(i)] < options_.tc_duration ||
+                             clock_ - last_collision_[std::size_t(j)] < options_.tc_duration);
+    if (Dissipation::elastic_collisions || tc_elastic) {
+      dv = -n.dot(vij) * n;
+      if (tc_elastic) ++counts_.elastic_by_tc;
+    } else {
+      dv = collision_.pair_velocity_change(n, vij);
+    }
+    if constexpr (Observer::active) {
+      const double now = time();
+      observer_.velocity_changed(now, a.v, a.v + dv);
+      observer_.velocity_changed(now, b.v, b.v - dv);
+      observer_.pair_collided(rij, dv);
+    }
+    a.v += dv;
+    b.v -= dv;
+    ++a.counter;
+    ++b.counter;
+    a.last_partner = std::int32_t(j);
+    b.last_partner = std::int32_t(i);
+    last_collision_[std::size_t(i)] = clock_;
+    last_collision_[std::size_t(j)] = clock_;
+    ++counts_.collisions;
+    if constexpr (!std::is_same_v<Forcing, NoForcing>) {
+      View view(*this);
+      forcing_.after_pair_collision(view, i, j);
+      dissipation_.after_energy_input(view);
+    }
+    predict(i);
+    predict(j);
+  }
+
+  void hit_plate(Index i, int plate) {
+    if constexpr (PlateGeometry<G>) hit_plate_now(i, plate);
+  }
+
+  void hit_plate_now(Index i, int plate)
+    requires PlateGeometry<G>
+  {
+    bring_to_now(i);
+    // Put the centre exactly at the contact height: rounding cannot then carry it outside.
+    Sphere& s = sphere(i);
+    s.r.z() = plate == 0 ? geometry_.z_min() : geometry_.z_max();
+    const Vec3<double> normal(0, 0, plate == 0 ? 1.0 : -1.0);
+    const Vec3<double> before = s.v;
+    if (Dissipation::elastic_collisions) {
+      s.v.z() = -s.v.z();
+    } else {
+      s.v += collision_.wall_velocity_change(normal, s.v);
+    }
+    if constexpr (Observer::active) {
+      observer_.velocity_changed(time(), before, s.v);
+      observer_.plate_collided(plate, s.v.z() - before.z());
+    }
+    ++s.counter;
+    s.last_partner = -1;
+    ++counts_.wall_collisions;
+    if constexpr (!std::is_same_v<Forcing, NoForcing>) {
+      View view(*this);
+      forcing_.after_wall_collision(view, i, plate);
+      dissipation_.after_energy_input(view);
+    }
+    predict(i);
+  }
+
+  void cross_cell(Index i, int code) {
+    bring_to_now(i);
+    const int axis = code / 2;
+    const int direction = code % 2 == 1 ? 1 : -1;
+    std::array<int, 3> at = cell_coordinates(cell_[std::size_t(i)]);
+    const int n = counts_per_axis_[std::size_t(axis)];
+    at[std::size_t(axis)] += direction;
+    // Leaving through a periodic face: the sphere re-enters from the opposite side.
+    if (at[std::size_t(axis)] < 0) {
+      at[std::size_t(axis)] = n - 1;
+      sphere(i).r[axis] += geometry_.lengths()[axis];
+    } else if (at[std::size_t(axis)] >= n) {
+      at[std::size_t(axis)] = 0;
+      sphere(i).r[axis] -= geometry_.lengths()[axis];
+    }
+    remove_from_cell(i);
+    insert_into_cell(i, flat_cell(at));
+    ++counts_.cell_crossings;
+    predict(i);
+  }
+
+  void kick(Index i, const Vec3<double>& dv) {
+    bring_to_now(i);
+    Sphere& s = sphere(i);
+    if constexpr (Observer::active) observer_.velocity_changed(time(), s.v, s.v + dv);
+    s.v += dv;
+    ++s.counter;
+    s.last_partner = -1;
+    predict(i);
+  }
+
+  // Moves the time origin to now: positions advanced, local times and event times shifted.
+  void rebase_clock() {
+    const double now = clock_;
+    for (Index i = 0; i < size(); ++i) {
+      bring_to_now(i);
+      sphere(i).time = 0;
+      last_collision_[std::size_t(i)] -= now;
+      const double t = queue_.time_of(i);
+      if (t < free_flight::never) queue_.schedule(i, t - now);
+    }
+    offset_ += now;
+    clock_ = 0;
+    events_since_rebase_ = 0;
+  }
+
+  struct StencilEntry {
+    std::int32_t cell;
+    Vec3<double> shift;
+  };
+
+  G geometry_;
+  Collision collision_;
+  EventDrivenOptions options_;
+  GRANLAYER_NO_UNIQUE_ADDRESS Forcing forcing_;
+  GRANLAYER_NO_UNIQUE_ADDRESS Dissipation dissipation_;
+  GRANLAYER_NO_UNIQUE_ADDRESS Observer observer_;
+  Random random_;
+  Queue queue_;
+
+  std::vector<Sphere> spheres_;
+  std::vector<double> last_collision_;
+  std::vector<Event> events_;
+
+  std::array<int, 3> counts_per_axis_{};
+  Vec3<double> cell_length_;
+  std::vector<std::int32_t> cell_head_, cell_, next_in_cell_, previous_in_cell_;
+  std::vector<std::int32_t> stencil_start_;
+  std::vector<StencilEntry> stencil_;
+
+  double clock_ = 0;   // time since the last rebase
+  double offset_ = 0;  // time of the last rebase
+  std::int64_t events_since_rebase_ = 0;
+  EventCounts counts_;
+};
+
+}  // namespace granlayer

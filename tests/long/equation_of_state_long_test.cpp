@@ -1,0 +1,58 @@
+// Long validations (ctest label "long", `ctest --preset long`): minutes, not seconds.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "granlayer/engine/event_driven.hpp"
+#include "granlayer/geometry/density.hpp"
+#include "granlayer/init/lattice_placement.hpp"
+#include "granlayer/init/velocities.hpp"
+#include "granlayer/observe/block_average.hpp"
+#include "granlayer/observe/collisional_pressure.hpp"
+#include "granlayer/observe/temperature.hpp"
+
+using namespace granlayer;
+
+TEST_CASE("bulk equation of state against Carnahan-Starling from 0.1 to 0.45", "[long][pressure]") {
+  // Carnahan–Starling lies within about 1 % of the exact hard-sphere pressure up to η = 0.45
+  // (it is low by ~1 % at 0.45). Each point: N = 1000, 32 blocks of 50 000 collisions after
+  // melting the lattice; tolerance 4 block-averaged standard errors + 1 %.
+  for (const double eta : {0.1, 0.2, 0.3, 0.4, 0.45}) {
+    const PeriodicBox<> box = cubic_box_for_density<double>(1000, eta * 6 / std::numbers::pi);
+    Random random(41);
+    Matrix3X<double> v(3, 1000);
+    const Matrix3X<double> r = lattice_placement(box, 1000, random);
+    thermal_velocities(v, 1.0, random);
+    EventDrivenEngine<PeriodicBox<>, NoForcing, InelasticCollisions, CollisionalPressure> engine(box, r, v);
+    engine.run_collisions(500000);
+    const double temperature = granular_temperature(engine.velocities()).total;
+    BlockAverage z;
+    for (int block = 0; block < 32; ++block) {
+      engine.start_measurement();
+      engine.run_collisions(50000);
+      const PressureReading p = engine.observer().reading(engine.time(), box.lengths(), 1.0, false);
+      z.add(p.tensor.mean() / (1000 / box.volume() * temperature));
+    }
+    const double expected = (1 + eta + eta * eta - eta * eta * eta) / std::pow(1 - eta, 3);
+    CAPTURE(eta, z.mean(), z.standard_error(), expected);
+    CHECK(std::abs(z.mean() - expected) < 4 * z.standard_error() + 0.01 * expected);
+  }
+}
+
+TEST_CASE("ten million collisions at rho = 0.80 leave no overlap and conserve energy",
+          "[long][event_driven]") {
+  const Slab<> slab = square_slab_for_density<double>(2048, 0.80);
+  Random random(42);
+  Matrix3X<double> v(3, 2048);
+  const Matrix3X<double> r = lattice_placement(slab, 2048, random);
+  thermal_velocities(v, 1.0, random);
+  EventDrivenEngine<Slab<>> engine(slab, r, v);
+  const double e0 = engine.kinetic_energy();
+  for (int block = 0; block < 10; ++block) {
+    engine.run_collisions(1000000);
+    CHECK(engine.max_overlap() < 1e-9);
+  }
+  // Rounding adds a few ulps per collision, as a random walk: √(10⁷)·1e-16 ≈ 3e-13.
+  CHECK(std::abs(engine.kinetic_energy() / e0 - 1) < 1e-10);
+  engine.check_invariants();
+}

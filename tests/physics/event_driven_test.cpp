@@ -1,0 +1,161 @@
+// The event-driven engine against exact kinematics and conservation laws.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "granlayer/engine/event_driven.hpp"
+#include "granlayer/geometry/density.hpp"
+#include "granlayer/init/lattice_placement.hpp"
+#include "granlayer/init/random_placement.hpp"
+#include "granlayer/init/velocities.hpp"
+
+using namespace granlayer;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+template <class G>
+EventDrivenEngine<G> thermal_start(const G& g, Index n, std::uint64_t seed, bool lattice,
+                                   HardSphereCollision<> rule = {}, EventDrivenOptions options = {}) {
+  Random random(seed);
+  const Matrix3X<double> r = lattice ? lattice_placement(g, n, random) : random_placement(g, n, random);
+  Matrix3X<double> v(3, n);
+  thermal_velocities(v, 1.0, random);
+  return EventDrivenEngine<G>(g, r, v, rule, options);
+}
+
+}  // namespace
+
+TEST_CASE("two spheres collide when and how kinematics says", "[event_driven][physics]") {
+  // Approaching along x with closing speed 2 from centre distance 3: they touch after
+  // (3 − 1)/2 = 1 time unit; with restitution e the closing speed becomes 2e.
+  for (const double e : {1.0, 0.8}) {
+    const PeriodicBox<> box{.lx = 10, .ly = 10, .lz = 10};
+    Matrix3X<double> r(3, 2);
+    Matrix3X<double> v(3, 2);
+    r << 3.5, 6.5, 5, 5, 5, 5;
+    v << 1, -1, 0.3, 0.3, -0.2, -0.2;  // a common transverse drift changes nothing
+    EventDrivenEngine<PeriodicBox<>> engine(box, r, v, {.restitution = e});
+    engine.run_collisions(1);
+    CHECK_THAT(engine.time(), WithinRel(1.0, 1e-14));
+    const Matrix3X<double>& after = engine.velocities();
+    CHECK_THAT(after(0, 1) - after(0, 0), WithinRel(2 * e, 1e-14));
+    CHECK_THAT(after(1, 0), WithinAbs(0.3, 1e-15));
+    CHECK_THAT(after(2, 1), WithinAbs(-0.2, 1e-15));
+    CHECK_THAT(engine.momentum().norm(), WithinAbs(std::hypot(0.6, 0.4), 1e-14));
+  }
+}
+
+TEST_CASE("a collision across the periodic boundary uses the nearest image", "[event_driven]") {
+  const PeriodicBox<> box{.lx = 6, .ly = 6, .lz = 6};
+  Matrix3X<double> r(3, 2);
+  Matrix3X<double> v(3, 2);
+  r << 0.4, 5.4, 3, 3, 3, 3;  // 1.0 apart through the x = 0 face
+  v << -1, 1, 0, 0, 0, 0;
+  EventDrivenEngine<PeriodicBox<>> engine(box, r, v);
+  engine.run_collisions(1);
+  CHECK_THAT(engine.time(), WithinAbs(0.0, 1e-15));  // touching and approaching: collide now
+  CHECK_THAT(engine.velocities()(0, 0), WithinAbs(1.0, 1e-15));
+}
+
+TEST_CASE("three spheres meeting at one instant are all resolved", "[event_driven][stability]") {
+  // Two spheres hit a resting middle one from both sides at the same instant. Each collision
+  // is processed in turn; afterwards no pair approaches and none overlaps, energy is conserved.
+  const PeriodicBox<> box{.lx = 12, .ly = 12, .lz = 12};
+  Matrix3X<double> r(3, 3);
+  Matrix3X<double> v(3, 3);
+  r << 3, 6, 9, 6, 6, 6, 6, 6, 6;
+  v << 1, 0, -1, 0, 0, 0, 0, 0, 0;
+  EventDrivenEngine<PeriodicBox<>> engine(box, r, v);
+  const double e0 = engine.kinetic_energy();
+  engine.run_until(3.0);
+  CHECK(engine.counts().collisions >= 2);
+  CHECK_THAT(engine.kinetic_energy(), WithinRel(e0, 1e-14));
+  CHECK_THAT(engine.momentum().norm(), WithinAbs(0.0, 1e-14));
+  CHECK(engine.max_overlap() < 1e-12);
+  engine.check_invariants();
+}
+
+TEST_CASE("an elastic slab conserves energy and in-plane momentum, with no overlap",
+          "[event_driven][physics]") {
+  // Exact dynamics conserve energy up to rounding: each collision changes it by a few ulps, so
+  // after K collisions the relative change is of order sqrt(K)·1e-16; 1e-11 for 3e5 is generous
+  // yet ten thousand times tighter than any integrator error would be.
+  for (const double density : {0.5, 0.80}) {
+    CAPTURE(density);
+    const Slab<> slab = square_slab_for_density<double>(600, density);
+    auto engine = thermal_start(slab, 600, 21, true);
+    const double e0 = engine.kinetic_energy();
+    const Vec3<double> p0 = engine.momentum();
+    engine.run_collisions(300000);
+    CHECK(std::abs(engine.kinetic_energy() / e0 - 1) < 1e-11);
+    CHECK_THAT(engine.momentum().x() - p0.x(), WithinAbs(0.0, 1e-10));
+    CHECK_THAT(engine.momentum().y() - p0.y(), WithinAbs(0.0, 1e-10));
+    CHECK(engine.max_overlap() < 1e-9);
+    CHECK(engine.counts().wall_collisions > 0);
+    engine.check_invariants();
+  }
+}
+
+TEST_CASE("an elastic fluid in the periodic box conserves energy and momentum",
+          "[event_driven][physics]") {
+  const PeriodicBox<> box = cubic_box_for_density<double>(500, 0.6);
+  auto engine = thermal_start(box, 500, 22, true);
+  const double e0 = engine.kinetic_energy();
+  engine.run_collisions(200000);
+  CHECK(std::abs(engine.kinetic_energy() / e0 - 1) < 1e-11);
+  CHECK_THAT(engine.momentum().norm(), WithinAbs(0.0, 1e-10));
+  CHECK(engine.max_overlap() < 1e-9);
+  engine.check_invariants();
+}
+
+TEST_CASE("the clock rebase changes nothing but rounding", "[event_driven]") {
+  // Hard-sphere dynamics is chaotic: a rounding difference grows by a factor of order e per
+  // collision of a sphere, so the two runs are compared after five collisions per sphere
+  // (growth ≲ e^10 ≈ 2·10⁴ on differences of 1e-15).
+  const Slab<> slab = square_slab_for_density<double>(300, 0.7);
+  auto frequent = thermal_start(slab, 300, 23, true, {}, {.rebase_interval = 100});
+  auto rare = thermal_start(slab, 300, 23, true);
+  frequent.run_collisions(750);
+  rare.run_collisions(750);
+  CHECK_THAT(frequent.time(), WithinRel(rare.time(), 1e-9));
+  CHECK((frequent.positions() - rare.positions()).cwiseAbs().maxCoeff() < 1e-6);
+  frequent.check_invariants();
+}
+
+TEST_CASE("a cooling inelastic gas keeps advancing time with the TC model",
+          "[event_driven][stability]") {
+  // e = 0.5 without energy input collapses: collision rates diverge in finite time unless
+  // collisions within tc of a sphere's previous one are elastic. With tc, the run finishes its
+  // collisions, time advances, energy only decreases, and nothing overlaps.
+  const PeriodicBox<> box = cubic_box_for_density<double>(400, 0.5);
+  auto engine = thermal_start(box, 400, 24, true, {.restitution = 0.5}, {.tc_duration = 1e-4});
+  const double e0 = engine.kinetic_energy();
+  double last_time = engine.time();
+  double last_energy = e0;
+  for (int block = 0; block < 10; ++block) {
+    engine.run_collisions(20000);
+    CHECK(engine.time() > last_time);
+    CHECK(engine.kinetic_energy() <= last_energy * (1 + 1e-12));
+    last_time = engine.time();
+    last_energy = engine.kinetic_energy();
+  }
+  CHECK(engine.kinetic_energy() < 0.1 * e0);
+  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.counts().elastic_by_tc > 0);
+}
+
+TEST_CASE("bad engine input is refused naming the parameter", "[event_driven][errors]") {
+  const Slab<> slab{.lx = 10, .ly = 10, .height = 1.75};
+  Matrix3X<double> r(3, 1);
+  r << 5, 5, 0.875;
+  Matrix3X<double> v = Matrix3X<double>::Zero(3, 1);
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {.restitution = 1.5}), ParameterError);
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, Matrix3X<double>::Zero(3, 2)), ParameterError);
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(Slab<>{.lx = 2.5, .ly = 10}, r, v), ParameterError);
+  Matrix3X<double> outside = r;
+  outside(2, 0) = 0.2;  // below σ/2: inside the bottom plate
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, outside, v), ParameterError);
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {}, {.tc_duration = -1}), ParameterError);
+}
