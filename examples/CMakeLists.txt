@@ -20,12 +20,15 @@ if(GRANLAYER_BUILD_TESTS)
   add_test(NAME runner.hard.slab COMMAND granlayer-hard --n 300 --density 0.7 --collisions 20000 --json)
   add_test(NAME runner.hard.periodic
     COMMAND granlayer-hard --geometry periodic --n 300 --density 0.5 --collisions 20000)
+  add_test(NAME runner.hard.list
+    COMMAND granlayer-hard --neighbors list --skin 0.2 --n 300 --density 0.75 --collisions 20000 --json)
   add_test(NAME runner.hard.refuses_bad_density COMMAND granlayer-hard --n 300 --density 1.3)
   add_test(NAME runner.hard.refuses_unknown_flag COMMAND granlayer-hard --n 300 --density 0.5 --frobnicate)
   set_tests_properties(runner.hard.refuses_bad_density runner.hard.refuses_unknown_flag
     PROPERTIES WILL_FAIL TRUE)
-  set_tests_properties(runner.hard.slab PROPERTIES
+  set_tests_properties(runner.hard.slab runner.hard.list PROPERTIES
     PASS_REGULAR_EXPRESSION "\"max_overlap\": 0[,.e]")
-  set_tests_properties(runner.hard.slab runner.hard.periodic runner.hard.refuses_bad_density
+  set_tests_properties(runner.hard.slab runner.hard.periodic runner.hard.list
+    runner.hard.refuses_bad_density
     runner.hard.refuses_unknown_flag PROPERTIES LABELS runner)
 endif()

@@ -26,6 +26,15 @@
 using namespace granlayer;
 
 namespace {
+struct MeasuredPolicies : HardSpherePolicies {
+  using observer = CollisionalPressure;
+};
+struct MeasuredListPolicies : MeasuredPolicies {
+  using neighbors = ShellLists;
+};
+}  // namespace
+
+namespace {
 
 struct Scene {
   std::optional<long> n;
@@ -38,6 +47,8 @@ struct Scene {
   long collisions = -1;   // default: 100 collisions per sphere
   std::uint64_t seed = 1;
   std::string geometry = "slab";
+  std::string neighbors = "cells";
+  double skin = 0.1;
   double tc = -1;         // default: 0 if elastic, 1e-5 otherwise
   bool json = false;
 };
@@ -57,7 +68,7 @@ struct Results {
   std::int64_t production_collisions = 0;
 };
 
-template <class G>
+template <class Policies, class G>
 Results run(const G& geometry, Index n, const Scene& scene) {
   Random random(scene.seed);
   const Matrix3X<double> r = lattice_placement(geometry, n, random);
@@ -65,9 +76,9 @@ Results run(const G& geometry, Index n, const Scene& scene) {
   thermal_velocities(v, 1.0, random);
   const double e_wall = scene.e_wall.value_or(scene.e);
   const double tc = scene.tc >= 0 ? scene.tc : (scene.e < 1 || e_wall < 1 ? 1e-5 : 0.0);
-  EventDrivenEngine<G, NoForcing, InelasticCollisions, CollisionalPressure> engine(
+  EventDrivenEngine<G, Policies> engine(
       geometry, r, v, {.restitution = scene.e, .wall_restitution = e_wall},
-      {.tc_duration = tc}, {}, {}, scene.seed);
+      {.tc_duration = tc, .skin = scene.skin}, {}, {}, scene.seed);
 
   const long equilibrate = scene.equilibrate >= 0 ? scene.equilibrate : 20 * long(n);
   const long production = scene.collisions >= 0 ? scene.collisions : 100 * long(n);
@@ -126,7 +137,7 @@ void print(const Results& r, const Scene& scene, bool json) {
   if (json) {
     std::printf(
         "{\"n\": %td, \"density\": %.10g, \"geometry\": \"%s\", \"height\": %.10g, "
-        "\"e\": %.10g, \"e_wall\": %.10g, \"seed\": %llu, "
+        "\"e\": %.10g, \"e_wall\": %.10g, \"seed\": %llu, \"neighbors\": \"%s\", "
         "\"collisions\": %lld, \"wall_collisions\": %lld, \"events\": %lld, "
         "\"sim_time\": %.10g, \"wall_seconds\": %.6g, \"collisions_per_second\": %.6g, "
         "\"energy_relative_drift\": %.6g, \"max_overlap\": %.6g, "
@@ -136,6 +147,7 @@ void print(const Results& r, const Scene& scene, bool json) {
         "\"pressure_normal_virial\": %.10g, \"psi8\": %.10g, \"psi8_error\": %.6g}\n",
         r.n, r.density, scene.geometry.c_str(), scene.height, scene.e,
         scene.e_wall.value_or(scene.e), static_cast<unsigned long long>(scene.seed),
+        scene.neighbors.c_str(),
         static_cast<long long>(r.production_collisions),
         static_cast<long long>(r.counts.wall_collisions), static_cast<long long>(r.counts.events()),
         r.sim_time, r.wall_seconds, cps, r.energy_drift, r.max_overlap, r.temperature.total,
@@ -184,6 +196,13 @@ int main(int argc, char** argv) {
   app.add_option("--seed", scene.seed, "random seed")->capture_default_str();
   app.add_option("--geometry", scene.geometry, "slab or periodic")->capture_default_str()
       ->check(CLI::IsMember({"slab", "periodic"}));
+  app.add_option("--neighbors", scene.neighbors,
+                 "cells (cell lists, cell-crossing events) or list (shell neighbour lists)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"cells", "list"}));
+  app.add_option("--skin", scene.skin, "shell skin of --neighbors list, in sigma, (0, 1]")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 1.0));
   app.add_option("--tc", scene.tc,
                  "TC-model duration (time units); default 0 if elastic, else 1e-5")
       ->check(CLI::NonNegativeNumber);
@@ -203,7 +222,8 @@ int main(int argc, char** argv) {
         slab.lx = slab.ly = *scene.side;
       }
       const Index n = scene.n ? Index(*scene.n) : number_for_density(slab, scene.density);
-      results = run(slab, n, scene);
+      results = scene.neighbors == "list" ? run<MeasuredListPolicies>(slab, n, scene)
+                                          : run<MeasuredPolicies>(slab, n, scene);
     } else {
       PeriodicBox<> box{.lx = 1, .ly = 1, .lz = 1};
       if (scene.n) {
@@ -212,7 +232,8 @@ int main(int argc, char** argv) {
         box.lx = box.ly = box.lz = *scene.side;
       }
       const Index n = scene.n ? Index(*scene.n) : number_for_density(box, scene.density);
-      results = run(box, n, scene);
+      results = scene.neighbors == "list" ? run<MeasuredListPolicies>(box, n, scene)
+                                          : run<MeasuredPolicies>(box, n, scene);
     }
     print(results, scene, scene.json);
   } catch (const std::exception& error) {

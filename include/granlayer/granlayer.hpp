@@ -31,9 +31,17 @@
 #include "granlayer/dissipation/concepts.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 
+#include "granlayer/engine/cell_crossing.hpp"
+#include "granlayer/engine/event_driven.hpp"
+#include "granlayer/engine/event_queue.hpp"
+#include "granlayer/engine/free_flight.hpp"
+#include "granlayer/engine/shell_lists.hpp"
+
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/random_placement.hpp"
 #include "granlayer/init/velocities.hpp"
 
+#include "granlayer/observe/block_average.hpp"
+#include "granlayer/observe/collisional_pressure.hpp"
 #include "granlayer/observe/psi8.hpp"
 #include "granlayer/observe/temperature.hpp"

@@ -13,6 +13,12 @@
 
 using namespace granlayer;
 
+namespace {
+struct MeasuredPolicies : HardSpherePolicies {
+  using observer = CollisionalPressure;
+};
+}  // namespace
+
 TEST_CASE("bulk equation of state against Carnahan-Starling from 0.1 to 0.45", "[long][pressure]") {
   // Carnahan–Starling lies within about 1 % of the exact hard-sphere pressure up to η = 0.45
   // (it is low by ~1 % at 0.45). Each point: N = 1000, 32 blocks of 50 000 collisions after
@@ -23,7 +29,7 @@ TEST_CASE("bulk equation of state against Carnahan-Starling from 0.1 to 0.45", "
     Matrix3X<double> v(3, 1000);
     const Matrix3X<double> r = lattice_placement(box, 1000, random);
     thermal_velocities(v, 1.0, random);
-    EventDrivenEngine<PeriodicBox<>, NoForcing, InelasticCollisions, CollisionalPressure> engine(box, r, v);
+    EventDrivenEngine<PeriodicBox<>, MeasuredPolicies> engine(box, r, v);
     engine.run_collisions(500000);
     const double temperature = granular_temperature(engine.velocities()).total;
     BlockAverage z;

@@ -6,7 +6,6 @@
 #include "granlayer/engine/event_driven.hpp"
 #include "granlayer/geometry/density.hpp"
 #include "granlayer/init/lattice_placement.hpp"
-#include "granlayer/init/random_placement.hpp"
 #include "granlayer/init/velocities.hpp"
 
 using namespace granlayer;
@@ -15,19 +14,29 @@ using Catch::Matchers::WithinRel;
 
 namespace {
 
-template <class G>
-EventDrivenEngine<G> thermal_start(const G& g, Index n, std::uint64_t seed, bool lattice,
-                                   HardSphereCollision<> rule = {}, EventDrivenOptions options = {}) {
+// Both neighbour schemes run every test: they must give the same physics.
+struct CellPolicies : HardSpherePolicies {
+  using neighbors = CellCrossing;
+};
+struct ListPolicies : HardSpherePolicies {
+  using neighbors = ShellLists;
+};
+
+template <class Policies, class G>
+EventDrivenEngine<G, Policies> thermal_start(const G& g, Index n, std::uint64_t seed,
+                                             HardSphereCollision<> rule = {},
+                                             EventDrivenOptions options = {}) {
   Random random(seed);
-  const Matrix3X<double> r = lattice ? lattice_placement(g, n, random) : random_placement(g, n, random);
+  const Matrix3X<double> r = lattice_placement(g, n, random);
   Matrix3X<double> v(3, n);
   thermal_velocities(v, 1.0, random);
-  return EventDrivenEngine<G>(g, r, v, rule, options);
+  return EventDrivenEngine<G, Policies>(g, r, v, rule, options);
 }
 
 }  // namespace
 
-TEST_CASE("two spheres collide when and how kinematics says", "[event_driven][physics]") {
+TEMPLATE_TEST_CASE("two spheres collide when and how kinematics says", "[event_driven][physics]",
+                   CellPolicies, ListPolicies) {
   // Approaching along x with closing speed 2 from centre distance 3: they touch after
   // (3 − 1)/2 = 1 time unit; with restitution e the closing speed becomes 2e.
   for (const double e : {1.0, 0.8}) {
@@ -36,7 +45,7 @@ TEST_CASE("two spheres collide when and how kinematics says", "[event_driven][ph
     Matrix3X<double> v(3, 2);
     r << 3.5, 6.5, 5, 5, 5, 5;
     v << 1, -1, 0.3, 0.3, -0.2, -0.2;  // a common transverse drift changes nothing
-    EventDrivenEngine<PeriodicBox<>> engine(box, r, v, {.restitution = e});
+    EventDrivenEngine<PeriodicBox<>, TestType> engine(box, r, v, {.restitution = e});
     engine.run_collisions(1);
     CHECK_THAT(engine.time(), WithinRel(1.0, 1e-14));
     const Matrix3X<double>& after = engine.velocities();
@@ -47,19 +56,21 @@ TEST_CASE("two spheres collide when and how kinematics says", "[event_driven][ph
   }
 }
 
-TEST_CASE("a collision across the periodic boundary uses the nearest image", "[event_driven]") {
+TEMPLATE_TEST_CASE("a collision across the periodic boundary uses the nearest image",
+                   "[event_driven]", CellPolicies, ListPolicies) {
   const PeriodicBox<> box{.lx = 6, .ly = 6, .lz = 6};
   Matrix3X<double> r(3, 2);
   Matrix3X<double> v(3, 2);
   r << 0.4, 5.4, 3, 3, 3, 3;  // 1.0 apart through the x = 0 face
   v << -1, 1, 0, 0, 0, 0;
-  EventDrivenEngine<PeriodicBox<>> engine(box, r, v);
+  EventDrivenEngine<PeriodicBox<>, TestType> engine(box, r, v);
   engine.run_collisions(1);
   CHECK_THAT(engine.time(), WithinAbs(0.0, 1e-15));  // touching and approaching: collide now
   CHECK_THAT(engine.velocities()(0, 0), WithinAbs(1.0, 1e-15));
 }
 
-TEST_CASE("three spheres meeting at one instant are all resolved", "[event_driven][stability]") {
+TEMPLATE_TEST_CASE("three spheres meeting at one instant are all resolved",
+                   "[event_driven][stability]", CellPolicies, ListPolicies) {
   // Two spheres hit a resting middle one from both sides at the same instant. Each collision
   // is processed in turn; afterwards no pair approaches and none overlaps, energy is conserved.
   const PeriodicBox<> box{.lx = 12, .ly = 12, .lz = 12};
@@ -67,7 +78,7 @@ TEST_CASE("three spheres meeting at one instant are all resolved", "[event_drive
   Matrix3X<double> v(3, 3);
   r << 3, 6, 9, 6, 6, 6, 6, 6, 6;
   v << 1, 0, -1, 0, 0, 0, 0, 0, 0;
-  EventDrivenEngine<PeriodicBox<>> engine(box, r, v);
+  EventDrivenEngine<PeriodicBox<>, TestType> engine(box, r, v);
   const double e0 = engine.kinetic_energy();
   engine.run_until(3.0);
   CHECK(engine.counts().collisions >= 2);
@@ -77,15 +88,15 @@ TEST_CASE("three spheres meeting at one instant are all resolved", "[event_drive
   engine.check_invariants();
 }
 
-TEST_CASE("an elastic slab conserves energy and in-plane momentum, with no overlap",
-          "[event_driven][physics]") {
+TEMPLATE_TEST_CASE("an elastic slab conserves energy and in-plane momentum, with no overlap",
+                   "[event_driven][physics]", CellPolicies, ListPolicies) {
   // Exact dynamics conserve energy up to rounding: each collision changes it by a few ulps, so
   // after K collisions the relative change is of order sqrt(K)·1e-16; 1e-11 for 3e5 is generous
   // yet ten thousand times tighter than any integrator error would be.
   for (const double density : {0.5, 0.80}) {
     CAPTURE(density);
     const Slab<> slab = square_slab_for_density<double>(600, density);
-    auto engine = thermal_start(slab, 600, 21, true);
+    auto engine = thermal_start<TestType>(slab, 600, 21);
     const double e0 = engine.kinetic_energy();
     const Vec3<double> p0 = engine.momentum();
     engine.run_collisions(300000);
@@ -98,10 +109,10 @@ TEST_CASE("an elastic slab conserves energy and in-plane momentum, with no overl
   }
 }
 
-TEST_CASE("an elastic fluid in the periodic box conserves energy and momentum",
-          "[event_driven][physics]") {
+TEMPLATE_TEST_CASE("an elastic fluid in the periodic box conserves energy and momentum",
+                   "[event_driven][physics]", CellPolicies, ListPolicies) {
   const PeriodicBox<> box = cubic_box_for_density<double>(500, 0.6);
-  auto engine = thermal_start(box, 500, 22, true);
+  auto engine = thermal_start<TestType>(box, 500, 22);
   const double e0 = engine.kinetic_energy();
   engine.run_collisions(200000);
   CHECK(std::abs(engine.kinetic_energy() / e0 - 1) < 1e-11);
@@ -110,13 +121,14 @@ TEST_CASE("an elastic fluid in the periodic box conserves energy and momentum",
   engine.check_invariants();
 }
 
-TEST_CASE("the clock rebase changes nothing but rounding", "[event_driven]") {
+TEMPLATE_TEST_CASE("the clock rebase changes nothing but rounding", "[event_driven]",
+                   CellPolicies, ListPolicies) {
   // Hard-sphere dynamics is chaotic: a rounding difference grows by a factor of order e per
   // collision of a sphere, so the two runs are compared after five collisions per sphere
   // (growth ≲ e^10 ≈ 2·10⁴ on differences of 1e-15).
   const Slab<> slab = square_slab_for_density<double>(300, 0.7);
-  auto frequent = thermal_start(slab, 300, 23, true, {}, {.rebase_interval = 100});
-  auto rare = thermal_start(slab, 300, 23, true);
+  auto frequent = thermal_start<TestType>(slab, 300, 23, {}, {.rebase_interval = 100});
+  auto rare = thermal_start<TestType>(slab, 300, 23);
   frequent.run_collisions(750);
   rare.run_collisions(750);
   CHECK_THAT(frequent.time(), WithinRel(rare.time(), 1e-9));
@@ -124,13 +136,13 @@ TEST_CASE("the clock rebase changes nothing but rounding", "[event_driven]") {
   frequent.check_invariants();
 }
 
-TEST_CASE("a cooling inelastic gas keeps advancing time with the TC model",
-          "[event_driven][stability]") {
+TEMPLATE_TEST_CASE("a cooling inelastic gas keeps advancing time with the TC model",
+                   "[event_driven][stability]", CellPolicies, ListPolicies) {
   // e = 0.5 without energy input collapses: collision rates diverge in finite time unless
   // collisions within tc of a sphere's previous one are elastic. With tc, the run finishes its
   // collisions, time advances, energy only decreases, and nothing overlaps.
   const PeriodicBox<> box = cubic_box_for_density<double>(400, 0.5);
-  auto engine = thermal_start(box, 400, 24, true, {.restitution = 0.5}, {.tc_duration = 1e-4});
+  auto engine = thermal_start<TestType>(box, 400, 24, {.restitution = 0.5}, {.tc_duration = 1e-4});
   const double e0 = engine.kinetic_energy();
   double last_time = engine.time();
   double last_energy = e0;
@@ -158,4 +170,18 @@ TEST_CASE("bad engine input is refused naming the parameter", "[event_driven][er
   outside(2, 0) = 0.2;  // below σ/2: inside the bottom plate
   CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, outside, v), ParameterError);
   CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {}, {.tc_duration = -1}), ParameterError);
+}
+
+TEST_CASE("cell and list schemes give the same trajectory", "[event_driven]") {
+  // The same exact dynamics by two neighbour schemes: equal up to rounding, compared before
+  // chaos amplifies it (three collisions per sphere).
+  const Slab<> slab = square_slab_for_density<double>(400, 0.75);
+  auto cells = thermal_start<CellPolicies>(slab, 400, 25);
+  auto lists = thermal_start<ListPolicies>(slab, 400, 25, {}, {.skin = 0.15});
+  cells.run_collisions(600);
+  lists.run_collisions(600);
+  CHECK_THAT(lists.time(), WithinRel(cells.time(), 1e-9));
+  const Matrix3X<double> d = slab.lx * ((lists.positions() - cells.positions()) / slab.lx).array().round().matrix();
+  CHECK((lists.positions() - cells.positions() - d).cwiseAbs().maxCoeff() < 1e-7);
+  lists.check_invariants();
 }

@@ -15,9 +15,15 @@
 using namespace granlayer;
 
 namespace {
+struct MeasuredPolicies : HardSpherePolicies {
+  using observer = CollisionalPressure;
+};
+}  // namespace
+
+namespace {
 
 template <class G>
-using MeasuredEngine = EventDrivenEngine<G, NoForcing, InelasticCollisions, CollisionalPressure>;
+using MeasuredEngine = EventDrivenEngine<G, MeasuredPolicies>;
 
 template <class G>
 MeasuredEngine<G> start(const G& g, Index n, std::uint64_t seed) {

@@ -306,21 +306,23 @@ class CalendarQueue {
         std::ceil(far_quantile * static_cast<double>(count)));
     const double far = far_rank > half ? quantile(far_rank, half) : median;
 
+    // No spread at all, or one too wide for a double: a window holding only the earliest time.
+    const Window only_earliest{earliest, 1.0, std::nextafter(earliest, infinity), 1};
+    if (!(median > earliest)) return only_earliest;
+
     const double buckets_to_median = std::ceil(buckets_per_event * static_cast<double>(half));
     const double width = (median - earliest) / buckets_to_median;
     const double inverse_width = 1.0 / width;
+    // The spread may overflow to +inf, or the width underflow so that its inverse does.
+    if (!(width < infinity && inverse_width < infinity)) return only_earliest;
     // Enough buckets to pass the far quantile (and the median, whatever the rounding), within
-    // the cap; a NaN from a zero width fails the test below and takes the fallback.
+    // the cap.
     const double buckets = std::clamp(std::floor((far - earliest) * inverse_width) + 1.0,
                                       buckets_to_median + 1.0,
                                       max_window_stretch * buckets_to_median + 1.0);
     const double end = earliest + buckets * width;
-    if (median > earliest && inverse_width < infinity && end > median && end < infinity &&
-        buckets <= max_bucket_count) {
-      return {earliest, inverse_width, end, static_cast<std::int32_t>(buckets)};
-    }
-    // No spread at all, or one too wide for a double: a window holding only the earliest time.
-    return {earliest, 1.0, std::nextafter(earliest, infinity), 1};
+    if (!(end > median && end < infinity && buckets <= max_bucket_count)) return only_earliest;
+    return {earliest, inverse_width, end, static_cast<std::int32_t>(buckets)};
   }
 
   void set_window(const Window& window) {

@@ -2,9 +2,10 @@
 /// \file
 /// The event-driven hard-sphere engine: exact ballistic flight between instantaneous events.
 ///
-/// Each sphere has one scheduled event, the earliest of: a collision with a sphere in its own or
-/// an adjacent cell, a plate collision (slab only) and leaving its cell. The queue orders spheres
-/// by that time. Positions are *lazy*: a sphere's position is stored at its own local time and
+/// Each sphere has one scheduled event, the earliest of: a collision with one of its neighbour
+/// candidates, a plate collision (slab only), and leaving the region its candidates are valid
+/// for (its cell, with CellCrossing; its shell, with ShellLists). The queue orders spheres by
+/// that time. Positions are *lazy*: a sphere's position is stored at its own local time and
 /// advanced only when it takes part in an event. Every velocity change bumps the sphere's event
 /// counter, so a predicted collision whose partner has changed course since is recognised as
 /// stale when it comes due and is re-predicted instead.
@@ -15,8 +16,6 @@
 ///  - two spheres that just collided with each other, and have not changed course since, are not
 ///    re-tested against each other: in free flight they can only recede, and skipping the test
 ///    is what keeps rounding from making them collide twice at the same instant;
-///  - cells are slightly larger than the diameter, so a position a rounding error outside its
-///    cell still finds every sphere it can touch;
 ///  - the clock is rebased every `rebase_interval` events: all local times are measured from the
 ///    last rebase, so the run's length does not erode the precision of event times;
 ///  - inelastic collapse: with the TC model (Luding & McNamara 1998) a collision within
@@ -36,8 +35,10 @@
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
+#include "granlayer/engine/cell_crossing.hpp"
 #include "granlayer/engine/event_queue.hpp"
 #include "granlayer/engine/free_flight.hpp"
+#include "granlayer/engine/shell_lists.hpp"
 #include "granlayer/forcing/none.hpp"
 #include "granlayer/geometry/concepts.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
@@ -53,13 +54,25 @@ struct EventDrivenOptions {
   double tc_duration = 0;
   /// Events between clock rebases, >= 1.
   std::int64_t rebase_interval = std::int64_t(1) << 22;
+  /// Skin of the shell neighbour lists, in diameters (ShellLists only; see ShellListOptions).
+  double skin = 0.1;
+};
+
+/// The policies of an event-driven scene. Derive and override only what differs:
+/// `struct Measured : HardSpherePolicies { using observer = CollisionalPressure; };`
+struct HardSpherePolicies {
+  using neighbors = CellCrossing;           ///< CellCrossing or ShellLists
+  using forcing = NoForcing;                ///< an EventForcing
+  using dissipation = InelasticCollisions;  ///< a DissipationPolicy
+  using observer = NoObserver;              ///< told of every velocity change
+  using queue = IndexedHeap<4>;             ///< a ParticleEventQueue
 };
 
 /// What happened in a run so far.
 struct EventCounts {
   std::int64_t collisions = 0;       ///< sphere–sphere collisions
   std::int64_t wall_collisions = 0;  ///< sphere–plate collisions
-  std::int64_t cell_crossings = 0;
+  std::int64_t cell_crossings = 0;   ///< neighbour-region exits (cells or shells)
   std::int64_t stale = 0;            ///< predictions found out of date when due
   std::int64_t elastic_by_tc = 0;    ///< collisions made elastic by the TC model
   /// Every event taken from the queue.
@@ -68,15 +81,21 @@ struct EventCounts {
   }
 };
 
-/// Smooth hard spheres of unit mass in `G` (Slab or PeriodicBox, double precision), with a
-/// forcing and a dissipation policy, an observer that is told of every velocity change (e.g.
-/// CollisionalPressure; NoObserver costs nothing), and the event queue `Queue`.
-template <Geometry G, class Forcing = NoForcing, class Dissipation = InelasticCollisions,
-          class Observer = NoObserver, ParticleEventQueue Queue = IndexedHeap<4>>
+/// Smooth hard spheres of unit mass in `G` (Slab or PeriodicBox, double precision), composed
+/// from `Policies` (see HardSpherePolicies): the neighbour scheme, forcing, dissipation, an
+/// observer told of every velocity change (CollisionalPressure; NoObserver costs nothing) and
+/// the event queue.
+template <Geometry G, class Policies = HardSpherePolicies>
   requires std::same_as<typename G::scalar_type, double>
 class EventDrivenEngine {
  public:
   using Collision = HardSphereCollision<double>;
+  using Neighbors = typename Policies::neighbors;
+  using Forcing = typename Policies::forcing;
+  using Dissipation = typename Policies::dissipation;
+  using Observer = typename Policies::observer;
+  using Queue = typename Policies::queue;
+  static_assert(ParticleEventQueue<Queue>);
 
   /// Starts from `positions` and `velocities` (3 × N each; positions must not overlap) at time 0.
   /// Throws ParameterError for invalid parameters, sizes or a box under three diameters.
@@ -103,14 +122,15 @@ class EventDrivenEngine {
                                              " columns; it must have one per sphere (" +
                                              std::to_string(positions.cols()) + ")");
     }
-    setup_cells();
     const Index n = positions.cols();
+    if constexpr (std::is_same_v<Neighbors, ShellLists>) {
+      neighbors_.setup(geometry_, n, ShellListOptions{.skin = options_.skin});
+    } else {
+      neighbors_.setup(geometry_, n);
+    }
     spheres_.assign(std::size_t(n), Sphere{});
     last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
     events_.assign(std::size_t(n), Event{});
-    cell_.assign(std::size_t(n), 0);
-    next_in_cell_.assign(std::size_t(n), -1);
-    previous_in_cell_.assign(std::size_t(n), -1);
     for (Index i = 0; i < n; ++i) {
       Vec3<double> p = geometry_.wrap(positions.col(i).eval());
       if (!geometry_.contains_center(p) || !p.allFinite() || !velocities.col(i).allFinite()) {
@@ -120,8 +140,9 @@ class EventDrivenEngine {
       }
       sphere(i).r = p;
       sphere(i).v = velocities.col(i);
-      insert_into_cell(i, cell_index_of(p));
+      neighbors_.insert(i, p);
     }
+    if constexpr (requires { neighbors_.finish_insertion(); }) neighbors_.finish_insertion();
     for (Index i = 0; i < n; ++i) predict(i);
     start_measurement();
   }
@@ -245,14 +266,7 @@ class EventDrivenEngine {
           fail("sphere " + std::to_string(i) + " is outside the plates");
         }
       }
-      const std::array<int, 3> at = cell_coordinates(cell_[std::size_t(i)]);
-      for (int a = 0; a < 3; ++a) {
-        const double lo = at[std::size_t(a)] * cell_length_[a] - tolerance;
-        const double hi = (at[std::size_t(a)] + 1) * cell_length_[a] + tolerance;
-        if (p[a] < lo || p[a] > hi) {
-          fail("sphere " + std::to_string(i) + " is outside its cell along axis " + std::to_string(a));
-        }
-      }
+      neighbors_.check(i, p, tolerance);
       if (queue_.time_of(i) < clock_) fail("sphere " + std::to_string(i) + " has an event in the past");
     }
     const double overlap = max_overlap();
@@ -295,99 +309,6 @@ class EventDrivenEngine {
     throw RuntimeError("granlayer: event-driven engine invariant violated: " + what);
   }
 
-  void setup_cells() {
-    // Cells a hair larger than σ: a position a rounding error outside its cell must still have
-    // every sphere it can touch in the adjacent cells.
-    const double size = geometry_.diameter * (1.0 + 1e-9);
-    const Vec3<double> lengths = geometry_.lengths();
-    static constexpr std::array<const char*, 3> names{"lx", "ly", "lz"};
-    for (int a = 0; a < 3; ++a) {
-      int n = std::max(1, static_cast<int>(std::floor(lengths[a] / size)));
-      if (G::periodic[std::size_t(a)] && n < 3) {
-        throw ParameterError(names[std::size_t(a)],
-                             std::string("granlayer: parameter '") + names[std::size_t(a)] +
-                                 "' = " + detail::format_value(lengths[a]) +
-                                 " is too small for the event-driven engine; allowed: >= 3 "
-                                 "diameters (three cells)");
-      }
-      n = std::min(n, 1 << 20);
-      counts_per_axis_[std::size_t(a)] = n;
-      cell_length_[a] = lengths[a] / n;
-    }
-    const Index cells = Index(counts_per_axis_[0]) * counts_per_axis_[1] * counts_per_axis_[2];
-    if (cells > (Index(1) << 26)) {
-      throw ParameterError("lx", "granlayer: the box needs more than 2^26 cells");
-    }
-    cell_head_.assign(std::size_t(cells), -1);
-    // Stencil: for each cell, its neighbours and the periodic shift that brings a neighbour's
-    // positions next to this cell's.
-    stencil_start_.assign(std::size_t(cells) + 1, 0);
-    stencil_.clear();
-    for (Index c = 0; c < cells; ++c) {
-      const std::array<int, 3> at = cell_coordinates(c);
-      for (int dz = -1; dz <= 1; ++dz) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const std::array<int, 3> offset{dx, dy, dz};
-            std::array<int, 3> to{};
-            Vec3<double> shift = Vec3<double>::Zero();
-            bool inside = true;
-            for (int a = 0; a < 3; ++a) {
-              const int n = counts_per_axis_[std::size_t(a)];
-              to[std::size_t(a)] = at[std::size_t(a)] + offset[std::size_t(a)];
-              if (to[std::size_t(a)] < 0 || to[std::size_t(a)] >= n) {
-                if (!G::periodic[std::size_t(a)]) {
-                  inside = false;
-                  break;
-                }
-                shift[a] = to[std::size_t(a)] < 0 ? -lengths[a] : lengths[a];
-                to[std::size_t(a)] = (to[std::size_t(a)] + n) % n;
-              }
-            }
-            if (!inside) continue;
-            stencil_.push_back({std::int32_t(flat_cell(to)), shift});
-          }
-        }
-      }
-      stencil_start_[std::size_t(c) + 1] = std::int32_t(stencil_.size());
-    }
-  }
-
-  [[nodiscard]] std::array<int, 3> cell_coordinates(Index c) const {
-    return {int(c % counts_per_axis_[0]), int((c / counts_per_axis_[0]) % counts_per_axis_[1]),
-            int(c / (Index(counts_per_axis_[0]) * counts_per_axis_[1]))};
-  }
-  [[nodiscard]] Index flat_cell(const std::array<int, 3>& at) const {
-    return at[0] + Index(counts_per_axis_[0]) * (at[1] + Index(counts_per_axis_[1]) * at[2]);
-  }
-  [[nodiscard]] Index cell_index_of(const Vec3<double>& p) const {
-    std::array<int, 3> at{};
-    for (int a = 0; a < 3; ++a) {
-      at[std::size_t(a)] = std::clamp(static_cast<int>(p[a] / cell_length_[a]), 0,
-                                      counts_per_axis_[std::size_t(a)] - 1);
-    }
-    return flat_cell(at);
-  }
-
-  void insert_into_cell(Index i, Index c) {
-    const std::int32_t head = cell_head_[std::size_t(c)];
-    next_in_cell_[std::size_t(i)] = head;
-    previous_in_cell_[std::size_t(i)] = -1;
-    if (head >= 0) previous_in_cell_[std::size_t(head)] = std::int32_t(i);
-    cell_head_[std::size_t(c)] = std::int32_t(i);
-    cell_[std::size_t(i)] = std::int32_t(c);
-  }
-  void remove_from_cell(Index i) {
-    const std::int32_t next = next_in_cell_[std::size_t(i)];
-    const std::int32_t previous = previous_in_cell_[std::size_t(i)];
-    if (previous >= 0) {
-      next_in_cell_[std::size_t(previous)] = next;
-    } else {
-      cell_head_[std::size_t(cell_[std::size_t(i)])] = next;
-    }
-    if (next >= 0) previous_in_cell_[std::size_t(next)] = previous;
-  }
-
   [[nodiscard]] Sphere& sphere(Index i) { return spheres_[std::size_t(i)]; }
   [[nodiscard]] const Sphere& sphere(Index i) const { return spheres_[std::size_t(i)]; }
 
@@ -419,37 +340,27 @@ class EventDrivenEngine {
       }
     }
 
-    const std::array<int, 3> at = cell_coordinates(cell_[std::size_t(i)]);
-    for (int a = 0; a < 3; ++a) {
-      if (counts_per_axis_[std::size_t(a)] == 1) continue;  // a single cell spans the axis
-      int direction = 0;
-      const double lo = at[std::size_t(a)] * cell_length_[a];
-      const double t = free_flight::exit_time(ri[a], vi[a], lo, lo + cell_length_[a], direction);
+    {
+      int code = 0;
+      const double t = neighbors_.exit_time(i, ri, vi, code);
       if (t < best) {
         best = t;
-        event = {EventKind::cell_exit, 2 * a + (direction > 0 ? 1 : 0), 0};
+        event = {EventKind::cell_exit, code, 0};
       }
     }
 
     const double contact = geometry_.diameter;
     const std::int32_t excluded = sphere(i).last_partner;
-    const Index c = cell_[std::size_t(i)];
-    for (std::int32_t k = stencil_start_[std::size_t(c)]; k < stencil_start_[std::size_t(c) + 1];
-         ++k) {
-      const StencilEntry& neighbour = stencil_[std::size_t(k)];
-      for (std::int32_t j = cell_head_[std::size_t(neighbour.cell)]; j >= 0;
-           j = next_in_cell_[std::size_t(j)]) {
-        if (j == i) continue;
-        const Sphere& other = spheres_[std::size_t(j)];
-        if (j == excluded && other.last_partner == std::int32_t(i)) continue;
-        const Vec3<double> rj = other.r + other.v * (clock_ - other.time) + neighbour.shift;
-        const double t = free_flight::pair_collision_time(ri - rj, vi - other.v, contact, best);
-        if (t < best) {
-          best = t;
-          event = {EventKind::collision, j, other.counter};
-        }
+    neighbors_.for_each_candidate(i, [&](std::int32_t j, const Vec3<double>& shift) {
+      const Sphere& other = spheres_[std::size_t(j)];
+      if (j == excluded && other.last_partner == std::int32_t(i)) return;
+      const Vec3<double> rj = other.r + other.v * (clock_ - other.time) + shift;
+      const double t = free_flight::pair_collision_time(ri - rj, vi - other.v, contact, best);
+      if (t < best) {
+        best = t;
+        event = {EventKind::collision, j, other.counter};
       }
-    }
+    });
     events_[std::size_t(i)] = event;
     if (event.kind == EventKind::none) {
       queue_.cancel(i);
@@ -461,8 +372,8 @@ class EventDrivenEngine {
   void collide(Index i, Index j) {
     bring_to_now(i);
     bring_to_now(j);
-    // The image of j next to i: positions are kept inside their cells, so the minimum image
-    // is the right one (the box is at least three diameters).
+    // The image of j next to i: the pair is in contact and the box is at least three
+    // diameters, so the minimum image is the right one.
     Sphere& a = sphere(i);
     Sphere& b = sphere(j);
     const Vec3<double> rij = geometry_.minimum_image((a.r - b.r).eval());
@@ -537,21 +448,8 @@ class EventDrivenEngine {
 
   void cross_cell(Index i, int code) {
     bring_to_now(i);
-    const int axis = code / 2;
-    const int direction = code % 2 == 1 ? 1 : -1;
-    std::array<int, 3> at = cell_coordinates(cell_[std::size_t(i)]);
-    const int n = counts_per_axis_[std::size_t(axis)];
-    at[std::size_t(axis)] += direction;
-    // Leaving through a periodic face: the sphere re-enters from the opposite side.
-    if (at[std::size_t(axis)] < 0) {
-      at[std::size_t(axis)] = n - 1;
-      sphere(i).r[axis] += geometry_.lengths()[axis];
-    } else if (at[std::size_t(axis)] >= n) {
-      at[std::size_t(axis)] = 0;
-      sphere(i).r[axis] -= geometry_.lengths()[axis];
-    }
-    remove_from_cell(i);
-    insert_into_cell(i, flat_cell(at));
+    sphere(i).r += neighbors_.exit(i, code, sphere(i).r,
+                                   [this](Index j) { return position_now(j); });
     ++counts_.cell_crossings;
     predict(i);
   }
@@ -581,11 +479,6 @@ class EventDrivenEngine {
     events_since_rebase_ = 0;
   }
 
-  struct StencilEntry {
-    std::int32_t cell;
-    Vec3<double> shift;
-  };
-
   G geometry_;
   Collision collision_;
   EventDrivenOptions options_;
@@ -599,11 +492,7 @@ class EventDrivenEngine {
   std::vector<double> last_collision_;
   std::vector<Event> events_;
 
-  std::array<int, 3> counts_per_axis_{};
-  Vec3<double> cell_length_;
-  std::vector<std::int32_t> cell_head_, cell_, next_in_cell_, previous_in_cell_;
-  std::vector<std::int32_t> stencil_start_;
-  std::vector<StencilEntry> stencil_;
+  Neighbors neighbors_;
 
   double clock_ = 0;   // time since the last rebase
   double offset_ = 0;  // time of the last rebase

@@ -1,0 +1,283 @@
+#pragma once
+/// \file
+/// Event-driven neighbours by per-sphere neighbour lists in a shell, rebuilt when a sphere
+/// leaves its shell: one scheduled event per sphere and fewer candidates than cell lists.
+///
+/// Each sphere i has a list centre c_i (its position when its list was built) and may move up to
+/// the skin δ away from it before a *shell exit* event rebuilds its list. Two spheres can then
+/// only touch while |c_i − c_j| < σ + 2δ, so that is the list criterion, kept symmetric
+/// (j in i's list exactly when i is in j's). In the slab the distances are measured in the x–y
+/// plane only: the plates already bound z, so bouncing between them triggers no rebuild. List
+/// centres sit in a grid of cells at least σ + 2δ wide, which finds the new neighbours of a
+/// rebuilt sphere. Each entry carries the periodic shift of the neighbour's image, fixed when
+/// the entry is made; a sphere's position is folded back into the box only at its own rebuild,
+/// when every entry that refers to it is remade.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "granlayer/core/error.hpp"
+#include "granlayer/core/types.hpp"
+#include "granlayer/engine/free_flight.hpp"
+#include "granlayer/geometry/concepts.hpp"
+#include "granlayer/geometry/periodic_axis.hpp"
+
+namespace granlayer {
+
+/// Settings of the shell neighbour lists.
+struct ShellListOptions {
+  /// Skin δ in units of the diameter, (0, 1]: how far a sphere may move from its list centre
+  /// before its list is rebuilt. Larger: fewer rebuilds, longer lists.
+  double skin = 0.1;
+};
+
+/// Shell neighbour lists with shell-exit events, for the event-driven engine.
+class ShellLists {
+ public:
+  using options_type = ShellListOptions;
+  static constexpr const char* name = "list";
+
+  /// Lists for `geometry` and `n` spheres. Throws ParameterError for a skin outside (0, 1] or a
+  /// periodic side shorter than three list ranges.
+  template <Geometry G>
+  void setup(const G& geometry, Index n, ShellListOptions options = {}) {
+    require_in_range("skin", options.skin, 1e-6, 1.0, "(0, 1] diameters");
+    planar_ = !G::periodic[2];
+    periodic_ = G::periodic;
+    lengths_ = geometry.lengths();
+    diameter_ = double(geometry.diameter);
+    skin_ = options.skin * diameter_;
+    range_ = diameter_ + 2 * skin_;
+    static constexpr std::array<const char*, 3> names{"lx", "ly", "lz"};
+    for (int a = 0; a < 3; ++a) {
+      const bool split = !(planar_ && a == 2);
+      int count = split ? static_cast<int>(std::min(std::floor(lengths_[a] / range_), 1e6)) : 1;
+      if (split && count < 3) {
+        throw ParameterError(names[std::size_t(a)],
+                             std::string("granlayer: parameter '") + names[std::size_t(a)] +
+                                 "' = " + detail::format_value(lengths_[a]) +
+                                 " is too small for the neighbour lists; allowed: >= 3 × (1 + 2 "
+                                 "skin) diameters = " + detail::format_value(3 * range_));
+      }
+      counts_[std::size_t(a)] = std::max(1, count);
+      cell_length_[a] = lengths_[a] / counts_[std::size_t(a)];
+    }
+    head_.assign(std::size_t(counts_[0]) * std::size_t(counts_[1]) * std::size_t(counts_[2]), -1);
+    // The most list partners a sphere can have: spheres whose centres lie within range_ of a
+    // point, at close packing (areal 2.31 σ⁻² in projection for gaps below 3σ, scaled by the
+    // number of layers the gap holds; 1.42 σ⁻³ in bulk), with a margin.
+    const double area_or_volume =
+        planar_ ? 3.14159 * range_ * range_ : 4.18879 * range_ * range_ * range_;
+    const double most_dense =
+        planar_ ? 1.16 * std::ceil(double(lengths_[2]) / diameter_) : 1.42;
+    capacity_ = static_cast<int>(std::ceil(area_or_volume * most_dense / std::pow(diameter_, planar_ ? 2 : 3))) + 8;
+    entries_.assign(std::size_t(n) * std::size_t(capacity_), Entry{});
+    length_.assign(std::size_t(n), 0);
+    centre_.assign(std::size_t(n), Vec3<double>::Zero());
+    cell_.assign(std::size_t(n), -1);
+    next_.assign(std::size_t(n), -1);
+    previous_.assign(std::size_t(n), -1);
+  }
+
+  /// Puts sphere `i` at `r` into the structure without building lists (`finish_insertion` builds
+  /// them all once every sphere is in).
+  void insert(Index i, const Vec3<double>& r) {
+    centre_[std::size_t(i)] = r;
+    link(i, cell_index_of(r));
+  }
+
+  /// Builds every list from the centres given by `insert`.
+  void finish_insertion() {
+    for (Index i = 0; i < Index(length_.size()); ++i) {
+      for_each_centre_near(i, [&](std::int32_t j, const Vec3<double>& shift) {
+        if (j > i) add_pair(i, j, shift);
+      });
+    }
+  }
+
+  /// Calls `f(j, shift)` for every sphere in i's list; r_j + shift is the image of j near i.
+  template <class F>
+  void for_each_candidate(Index i, F&& f) const {
+    const Entry* list = entries_.data() + std::size_t(i) * std::size_t(capacity_);
+    const int count = length_[std::size_t(i)];
+    for (int k = 0; k < count; ++k) f(list[k].partner, list[k].shift);
+  }
+
+  /// Time from now until sphere `i` (at `r`, moving at `v`) is the skin away from its centre.
+  [[nodiscard]] double exit_time(Index i, const Vec3<double>& r, const Vec3<double>& v,
+                                 int& code) const {
+    code = 0;
+    Vec3<double> d = r - centre_[std::size_t(i)];
+    Vec3<double> w = v;
+    if (planar_) {
+      d.z() = 0;
+      w.z() = 0;
+    }
+    const double a = w.squaredNorm();
+    if (a == 0) return free_flight::never;
+    const double b = d.dot(w);
+    const double c = d.squaredNorm() - skin_ * skin_;
+    if (c >= 0) return 0;  // already at the shell (rounding)
+    // c < 0: one positive root; written to avoid cancellation for either sign of b.
+    const double root = std::sqrt(b * b - a * c);
+    return b > 0 ? -c / (b + root) : (root - b) / a;
+  }
+
+  /// Rebuilds sphere `i`'s list around its position `r`, using `position_of(j)` for the others'
+  /// current positions. Returns the shift that folds `r` back into the box (the caller adds it).
+  template <class PositionOf>
+  Vec3<double> exit(Index i, int, const Vec3<double>& r, PositionOf&&) {
+    // Drop i from its old partners' lists.
+    const Entry* list = entries_.data() + std::size_t(i) * std::size_t(capacity_);
+    for (int k = 0; k < length_[std::size_t(i)]; ++k) remove_entry(list[k].partner, std::int32_t(i));
+    length_[std::size_t(i)] = 0;
+    Vec3<double> folded = r;
+    for (int a = 0; a < 3; ++a) {
+      if (periodic_[std::size_t(a)]) folded[a] = detail::fold_into_box(r[a], lengths_[a]);
+    }
+    centre_[std::size_t(i)] = folded;
+    unlink(i);
+    link(i, cell_index_of(folded));
+    for_each_centre_near(i, [&](std::int32_t j, const Vec3<double>& shift) { add_pair(i, j, shift); });
+    return folded - r;
+  }
+
+  /// Throws RuntimeError if sphere `i` at `r` is further than the skin from its centre.
+  void check(Index i, const Vec3<double>& r, double tolerance) const {
+    Vec3<double> d = r - centre_[std::size_t(i)];
+    if (planar_) d.z() = 0;
+    if (d.norm() > skin_ + tolerance) {
+      throw RuntimeError("granlayer: sphere " + std::to_string(i) + " left its neighbour shell");
+    }
+  }
+
+  /// Mean list length (a cost indicator for benchmarks and docs).
+  [[nodiscard]] double mean_list_length() const {
+    double sum = 0;
+    for (const int l : length_) sum += l;
+    return length_.empty() ? 0 : sum / double(length_.size());
+  }
+
+ private:
+  struct Entry {
+    std::int32_t partner = -1;
+    Vec3<double> shift = Vec3<double>::Zero();
+  };
+
+  // Calls f(j, shift) for every j ≠ i whose centre is within range_ of i's (in projection in
+  // the slab), with the shift of j's nearest image.
+  template <class F>
+  void for_each_centre_near(Index i, F&& f) const {
+    const Vec3<double>& ci = centre_[std::size_t(i)];
+    const std::array<int, 3> at = coordinates(cell_[std::size_t(i)]);
+    std::array<int, 3> low{}, high{};
+    for (int a = 0; a < 3; ++a) {
+      // With fewer than three cells along an axis every cell is adjacent: visit each once.
+      low[std::size_t(a)] = counts_[std::size_t(a)] >= 3 ? -1 : 0;
+      high[std::size_t(a)] = counts_[std::size_t(a)] >= 3 ? 1 : counts_[std::size_t(a)] - 1;
+    }
+    for (int dz = low[2]; dz <= high[2]; ++dz) {
+      for (int dy = low[1]; dy <= high[1]; ++dy) {
+        for (int dx = low[0]; dx <= high[0]; ++dx) {
+          const std::array<int, 3> offset{dx, dy, dz};
+          std::array<int, 3> to{};
+          for (int a = 0; a < 3; ++a) {
+            const int n = counts_[std::size_t(a)];
+            to[std::size_t(a)] = counts_[std::size_t(a)] >= 3
+                                     ? (at[std::size_t(a)] + offset[std::size_t(a)] + n) % n
+                                     : offset[std::size_t(a)];
+          }
+          for (std::int32_t j = head_[std::size_t(flat(to))]; j >= 0; j = next_[std::size_t(j)]) {
+            if (j == i) continue;
+            Vec3<double> d = ci - centre_[std::size_t(j)];
+            Vec3<double> shift = Vec3<double>::Zero();
+            for (int a = 0; a < 3; ++a) {
+              if (!periodic_[std::size_t(a)]) continue;
+              shift[a] = lengths_[a] * std::round(d[a] / lengths_[a]);
+            }
+            d -= shift;
+            if (planar_) d.z() = 0;
+            if (d.squaredNorm() < range_ * range_) f(j, shift);
+          }
+        }
+      }
+    }
+  }
+
+  void add_pair(Index i, std::int32_t j, const Vec3<double>& shift) {
+    append(i, {j, shift});
+    append(j, {std::int32_t(i), -shift});
+  }
+  void append(Index i, const Entry& entry) {
+    int& count = length_[std::size_t(i)];
+    if (count == capacity_) {
+      throw RuntimeError("granlayer: a neighbour list overflowed (" + std::to_string(capacity_) +
+                         " entries): spheres overlap or the skin is too large");
+    }
+    entries_[std::size_t(i) * std::size_t(capacity_) + std::size_t(count++)] = entry;
+  }
+  void remove_entry(std::int32_t owner, std::int32_t partner) {
+    Entry* list = entries_.data() + std::size_t(owner) * std::size_t(capacity_);
+    int& count = length_[std::size_t(owner)];
+    for (int k = 0; k < count; ++k) {
+      if (list[k].partner == partner) {
+        list[k] = list[--count];
+        return;
+      }
+    }
+  }
+
+  [[nodiscard]] std::array<int, 3> coordinates(Index c) const {
+    return {int(c % counts_[0]), int((c / counts_[0]) % counts_[1]),
+            int(c / (Index(counts_[0]) * counts_[1]))};
+  }
+  [[nodiscard]] Index flat(const std::array<int, 3>& at) const {
+    return at[0] + Index(counts_[0]) * (at[1] + Index(counts_[1]) * at[2]);
+  }
+  [[nodiscard]] Index cell_index_of(const Vec3<double>& r) const {
+    std::array<int, 3> at{};
+    for (int a = 0; a < 3; ++a) {
+      double x = r[a];
+      if (periodic_[std::size_t(a)]) x = detail::fold_into_box(x, lengths_[a]);
+      at[std::size_t(a)] =
+          std::clamp(static_cast<int>(x / cell_length_[a]), 0, counts_[std::size_t(a)] - 1);
+    }
+    return flat(at);
+  }
+  void link(Index i, Index c) {
+    const std::int32_t first = head_[std::size_t(c)];
+    next_[std::size_t(i)] = first;
+    previous_[std::size_t(i)] = -1;
+    if (first >= 0) previous_[std::size_t(first)] = std::int32_t(i);
+    head_[std::size_t(c)] = std::int32_t(i);
+    cell_[std::size_t(i)] = std::int32_t(c);
+  }
+  void unlink(Index i) {
+    const std::int32_t after = next_[std::size_t(i)];
+    const std::int32_t before = previous_[std::size_t(i)];
+    if (before >= 0) {
+      next_[std::size_t(before)] = after;
+    } else {
+      head_[std::size_t(cell_[std::size_t(i)])] = after;
+    }
+    if (after >= 0) previous_[std::size_t(after)] = before;
+  }
+
+  bool planar_ = true;
+  std::array<bool, 3> periodic_{};
+  Vec3<double> lengths_ = Vec3<double>::Zero();
+  double diameter_ = 1, skin_ = 0.1, range_ = 1.2;
+  std::array<int, 3> counts_{};
+  Vec3<double> cell_length_ = Vec3<double>::Ones();
+  int capacity_ = 0;
+  std::vector<Entry> entries_;  // capacity_ slots per sphere
+  std::vector<int> length_;
+  std::vector<Vec3<double>> centre_;
+  std::vector<std::int32_t> head_, cell_, next_, previous_;
+};
+
+}  // namespace granlayer
