@@ -1,1 +1,23 @@
 find_package(benchmark REQUIRED)
+
+# One executable per <topic>_benchmark.cpp. Each also runs as a test on its two smallest sizes
+# with the shortest timing, so that a benchmark which no longer builds, throws or fails its own
+# check is caught by the suite; the numbers of that run mean nothing. SkipWithError exits with
+# status 0, hence the FAIL_REGULAR_EXPRESSION.
+function(granlayer_benchmark topic)
+  set(name ${topic}_benchmark)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE
+    granlayer::granlayer granlayer_warnings benchmark::benchmark)
+  if(GRANLAYER_BUILD_TESTS)
+    add_test(NAME benchmark.${topic}
+      COMMAND ${name} --benchmark_min_time=0.001 "--benchmark_filter=/(512|1024)$")
+    set_tests_properties(benchmark.${topic} PROPERTIES
+      LABELS benchmark
+      TIMEOUT 60
+      FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
+  endif()
+endfunction()
+
+granlayer_benchmark(cell_grid)
+granlayer_benchmark(psi8)

@@ -35,12 +35,13 @@
 ///    inside it must each be moved or cancelled by an operation. So the cost per operation is
 ///    O(1) amortised whatever the times, not only for well-behaved ones.
 ///  - If t_half = t_min (more than half the events tie at the earliest time), or the spread
-///    overflows a double (times near ±1.8e308), the window holds only t_min; its ties are
-///    ordered by the heap.
+///    is beyond what a double can divide (times near ±1.8e308, or a width that underflows),
+///    the window is a single bucket up to t_half: the heap orders that half by itself.
 ///
 /// Operations are O(1) expected when times are spread like the event-driven case (now + a
 /// positive delay). Heavy clustering inside one bucket degrades to the heap's O(log k) for the
-/// k events in it; never worse than O(log N) per operation, amortised.
+/// k events in it; never worse than O(log N) per operation, amortised, since every window,
+/// the fallback included, holds at least half of the events of its rebuild.
 
 #include <algorithm>
 #include <cassert>
@@ -185,7 +186,9 @@ class CalendarQueue {
   [[nodiscard]] std::int32_t locate(double time) const noexcept {
     if (time >= window_end_) return in_overflow;
     const double offset = (time - base_) * inverse_width_;
-    if (offset < static_cast<double>(current_bucket_ + 1)) return in_current;
+    // Negated so that a NaN offset, 0 × ±inf in the one-bucket fallback window of a spread
+    // beyond the double range, lands in the current set, where every time in that window goes.
+    if (!(offset >= static_cast<double>(current_bucket_ + 1))) return in_current;
     // Rounding can put a time just below window_end at offset == bucket_count_.
     const std::int32_t bucket =
         offset < static_cast<double>(bucket_count_) ? static_cast<std::int32_t>(offset)
@@ -306,22 +309,23 @@ class CalendarQueue {
         std::ceil(far_quantile * static_cast<double>(count)));
     const double far = far_rank > half ? quantile(far_rank, half) : median;
 
-    // No spread at all, or one too wide for a double: a window holding only the earliest time.
-    const Window only_earliest{earliest, 1.0, std::nextafter(earliest, infinity), 1};
-    if (!(median > earliest)) return only_earliest;
+    // Fallback, for no spread at all or one a double cannot divide into buckets: a single
+    // bucket up to the median, i.e. the earlier half of the events go to the heap.
+    const Window up_to_median{earliest, 0.0, std::nextafter(median, infinity), 1};
+    if (!(median > earliest)) return up_to_median;
 
     const double buckets_to_median = std::ceil(buckets_per_event * static_cast<double>(half));
     const double width = (median - earliest) / buckets_to_median;
     const double inverse_width = 1.0 / width;
     // The spread may overflow to +inf, or the width underflow so that its inverse does.
-    if (!(width < infinity && inverse_width < infinity)) return only_earliest;
+    if (!(width < infinity && inverse_width < infinity)) return up_to_median;
     // Enough buckets to pass the far quantile (and the median, whatever the rounding), within
     // the cap.
     const double buckets = std::clamp(std::floor((far - earliest) * inverse_width) + 1.0,
                                       buckets_to_median + 1.0,
                                       max_window_stretch * buckets_to_median + 1.0);
     const double end = earliest + buckets * width;
-    if (!(end > median && end < infinity && buckets <= max_bucket_count)) return only_earliest;
+    if (!(end > median && end < infinity && buckets <= max_bucket_count)) return up_to_median;
     return {earliest, inverse_width, end, static_cast<std::int32_t>(buckets)};
   }
 

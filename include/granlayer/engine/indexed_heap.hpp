@@ -21,10 +21,12 @@ namespace granlayer {
 /// `next()` is O(1); `schedule` and `cancel` are O(log_Arity N) with N = `size()`; `clear()` is
 /// O(N). Memory: 16 bytes per scheduled event plus 4 per particle.
 ///
-/// Why 4 is the default: a 4-ary heap is half as deep as a binary one, and the four children
-/// of a node (16 bytes each) share one 64-byte cache line, so a sift-down step costs one cache
-/// miss for four comparisons (docs: `benchmarks/event_queue_benchmark.cpp`, where 4 beats 2 at
-/// every size measured).
+/// Why 4 is the default: a 4-ary heap is half as deep as a binary one, and a node's four
+/// children (16 bytes each) span one or two cache lines, so once the heap outgrows the cache
+/// a level costs one or two misses for four comparisons. In the hold benchmark
+/// (`benchmarks/event_queue_benchmark.cpp`) d = 2 and d = 4 are level up to N ≈ 16k, d = 4
+/// is 0–15 % faster from 65k to 1M, and d = 8 is slower at every size. Aligning each group of
+/// four children to a cache line made no measurable difference, so the heap uses a plain vector.
 template <int Arity = 4>
 class IndexedHeap {
   static_assert(Arity >= 2, "IndexedHeap: Arity must be at least 2");

@@ -7,10 +7,11 @@
 namespace granlayer::detail {
 
 /// The image of separation `d` along an axis of period `length` that lies in
-/// [−length/2, length/2].
+/// [−length/2, length/2] (either end for an exact tie). floor(x + 1/2) rather than round(x):
+/// GCC inlines floor but calls libm for round, which made neighbour loops twice as slow.
 template <class S>
 S nearest_image(S d, S length) {
-  return d - length * std::round(d / length);
+  return d - length * std::floor(d / length + S(0.5));
 }
 
 /// `x` folded into [0, length). `std::fmod` is exact, so no rounding error enters for any

@@ -3,8 +3,9 @@
 /// Random non-overlapping placement by sequential insertion: a disordered start at low density.
 ///
 /// Each sphere is tried at uniformly random positions until one overlaps no sphere already
-/// placed. Insertion jams near packing fraction 0.38 in bulk (ρ ≈ 0.7) and earlier in the slab,
-/// and slows well before; above ρ ≈ 0.5 use `lattice_placement` and let the dynamics melt it.
+/// placed. Insertion jams near packing fraction 0.38 in bulk (ρ ≈ 0.7) and earlier in the slab
+/// (at H = 1.75σ it fails at ρ = 0.5 and is slow from 0.45); above that use
+/// `lattice_placement` and let the dynamics melt it.
 
 #include <string>
 #include <utility>

@@ -74,7 +74,7 @@ class Psi8Meter {
     for (std::size_t i = 0; i < sums_.size(); ++i) {
       if (counts_[i] > 0) sums_[i] /= double(counts_[i]);
       total += sums_[i];
-      magnitude += std::abs(sums_[i]);
+      magnitude += std::sqrt(std::norm(sums_[i]));  // |ψ8_i| ≤ 1: no need for hypot's care
     }
     if (n == 0) return {};
     return {std::abs(total) / double(n), magnitude / double(n)};
