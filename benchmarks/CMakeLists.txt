@@ -6,12 +6,17 @@ find_package(benchmark REQUIRED)
 # status 0, hence the FAIL_REGULAR_EXPRESSION.
 function(granlayer_benchmark topic)
   set(name ${topic}_benchmark)
+  # An optional second argument replaces the smoke run's filter.
+  set(filter "/(512|1024)$")
+  if(ARGC GREATER 1)
+    set(filter "${ARGV1}")
+  endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE
     granlayer::granlayer granlayer_warnings benchmark::benchmark)
   if(GRANLAYER_BUILD_TESTS)
     add_test(NAME benchmark.${topic}
-      COMMAND ${name} --benchmark_min_time=0.001 "--benchmark_filter=/(512|1024)$")
+      COMMAND ${name} --benchmark_min_time=0.001 "--benchmark_filter=${filter}")
     set_tests_properties(benchmark.${topic} PROPERTIES
       LABELS benchmark
       TIMEOUT 60
@@ -21,3 +26,4 @@ endfunction()
 
 granlayer_benchmark(cell_grid)
 granlayer_benchmark(psi8)
+granlayer_benchmark(event_driven "SizeLadder.*/512/75$")

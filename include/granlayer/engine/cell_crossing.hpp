@@ -19,6 +19,7 @@
 
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
+#include "granlayer/engine/detail/cell_membership.hpp"
 #include "granlayer/engine/free_flight.hpp"
 #include "granlayer/geometry/concepts.hpp"
 
@@ -56,25 +57,22 @@ class CellCrossing {
     if (cells > (Index(1) << 26)) {
       throw ParameterError("lx", "granlayer: the box needs more than 2^26 cells of one diameter");
     }
-    head_.assign(std::size_t(cells), -1);
-    cell_.assign(std::size_t(n), 0);
-    next_.assign(std::size_t(n), -1);
-    previous_.assign(std::size_t(n), -1);
+    members_.reset(counts_, n);
     build_stencils(G::periodic);
   }
 
   /// Puts sphere `i` at position `r` (inside the box) into its cell.
-  void insert(Index i, const Vec3<double>& r) { link(i, cell_index_of(r)); }
+  void insert(Index i, const Vec3<double>& r) { members_.link(i, cell_index_of(r)); }
 
   /// Calls `f(j, shift)` for every sphere j ≠ i in the cells around i's; r_j + shift is the
   /// image of j next to i.
   template <class F>
   void for_each_candidate(Index i, F&& f) const {
-    const std::int32_t c = cell_[std::size_t(i)];
+    const std::int32_t c = members_.cell_of(i);
     for (std::int32_t k = stencil_start_[std::size_t(c)]; k < stencil_start_[std::size_t(c) + 1];
          ++k) {
       const StencilEntry& entry = stencil_[std::size_t(k)];
-      for (std::int32_t j = head_[std::size_t(entry.cell)]; j >= 0; j = next_[std::size_t(j)]) {
+      for (std::int32_t j = members_.first(entry.cell); j >= 0; j = members_.next(j)) {
         if (j != i) f(j, entry.shift);
       }
     }
@@ -84,7 +82,7 @@ class CellCrossing {
   /// through which face.
   [[nodiscard]] double exit_time(Index i, const Vec3<double>& r, const Vec3<double>& v,
                                  int& code) const {
-    const std::array<int, 3> at = coordinates(cell_[std::size_t(i)]);
+    const std::array<int, 3> at = members_.coordinates(members_.cell_of(i));
     double best = free_flight::never;
     for (int a = 0; a < 3; ++a) {
       if (counts_[std::size_t(a)] == 1) continue;  // one cell spans the axis
@@ -105,7 +103,7 @@ class CellCrossing {
   Vec3<double> exit(Index i, int code, const Vec3<double>&, PositionOf&&) {
     const int axis = code / 2;
     const int direction = code % 2 == 1 ? 1 : -1;
-    std::array<int, 3> at = coordinates(cell_[std::size_t(i)]);
+    std::array<int, 3> at = members_.coordinates(members_.cell_of(i));
     const int n = counts_[std::size_t(axis)];
     Vec3<double> shift = Vec3<double>::Zero();
     at[std::size_t(axis)] += direction;
@@ -116,14 +114,13 @@ class CellCrossing {
       at[std::size_t(axis)] = 0;
       shift[axis] = -lengths_[axis];
     }
-    unlink(i);
-    link(i, flat(at));
+    members_.move(i, members_.flat(at));
     return shift;
   }
 
   /// Throws RuntimeError if sphere `i` at `r` is not inside its cell (to `tolerance`).
   void check(Index i, const Vec3<double>& r, double tolerance) const {
-    const std::array<int, 3> at = coordinates(cell_[std::size_t(i)]);
+    const std::array<int, 3> at = members_.coordinates(members_.cell_of(i));
     for (int a = 0; a < 3; ++a) {
       const double lo = at[std::size_t(a)] * cell_length_[a];
       if (r[a] < lo - tolerance || r[a] > lo + cell_length_[a] + tolerance) {
@@ -138,47 +135,21 @@ class CellCrossing {
     Vec3<double> shift;
   };
 
-  [[nodiscard]] std::array<int, 3> coordinates(Index c) const {
-    return {int(c % counts_[0]), int((c / counts_[0]) % counts_[1]),
-            int(c / (Index(counts_[0]) * counts_[1]))};
-  }
-  [[nodiscard]] Index flat(const std::array<int, 3>& at) const {
-    return at[0] + Index(counts_[0]) * (at[1] + Index(counts_[1]) * at[2]);
-  }
   [[nodiscard]] Index cell_index_of(const Vec3<double>& r) const {
     std::array<int, 3> at{};
     for (int a = 0; a < 3; ++a) {
       at[std::size_t(a)] =
           std::clamp(static_cast<int>(r[a] / cell_length_[a]), 0, counts_[std::size_t(a)] - 1);
     }
-    return flat(at);
-  }
-
-  void link(Index i, Index c) {
-    const std::int32_t first = head_[std::size_t(c)];
-    next_[std::size_t(i)] = first;
-    previous_[std::size_t(i)] = -1;
-    if (first >= 0) previous_[std::size_t(first)] = std::int32_t(i);
-    head_[std::size_t(c)] = std::int32_t(i);
-    cell_[std::size_t(i)] = std::int32_t(c);
-  }
-  void unlink(Index i) {
-    const std::int32_t after = next_[std::size_t(i)];
-    const std::int32_t before = previous_[std::size_t(i)];
-    if (before >= 0) {
-      next_[std::size_t(before)] = after;
-    } else {
-      head_[std::size_t(cell_[std::size_t(i)])] = after;
-    }
-    if (after >= 0) previous_[std::size_t(after)] = before;
+    return members_.flat(at);
   }
 
   void build_stencils(const std::array<bool, 3>& periodic) {
-    const Index cells = Index(head_.size());
+    const Index cells = members_.cell_count();
     stencil_start_.assign(std::size_t(cells) + 1, 0);
     stencil_.clear();
     for (Index c = 0; c < cells; ++c) {
-      const std::array<int, 3> at = coordinates(c);
+      const std::array<int, 3> at = members_.coordinates(c);
       for (int dz = -1; dz <= 1; ++dz) {
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
@@ -197,7 +168,7 @@ class CellCrossing {
                 to[std::size_t(a)] = (to[std::size_t(a)] + n) % n;
               }
             }
-            if (inside) stencil_.push_back({std::int32_t(flat(to)), shift});
+            if (inside) stencil_.push_back({std::int32_t(members_.flat(to)), shift});
           }
         }
       }
@@ -208,7 +179,7 @@ class CellCrossing {
   Vec3<double> lengths_ = Vec3<double>::Zero();
   std::array<int, 3> counts_{};
   Vec3<double> cell_length_ = Vec3<double>::Ones();
-  std::vector<std::int32_t> head_, cell_, next_, previous_;
+  detail::CellMembership members_;
   std::vector<std::int32_t> stencil_start_;
   std::vector<StencilEntry> stencil_;
 };

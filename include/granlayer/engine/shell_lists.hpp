@@ -22,6 +22,7 @@
 
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
+#include "granlayer/engine/detail/cell_membership.hpp"
 #include "granlayer/engine/free_flight.hpp"
 #include "granlayer/geometry/concepts.hpp"
 #include "granlayer/geometry/periodic_axis.hpp"
@@ -66,7 +67,7 @@ class ShellLists {
       counts_[std::size_t(a)] = std::max(1, count);
       cell_length_[a] = lengths_[a] / counts_[std::size_t(a)];
     }
-    head_.assign(std::size_t(counts_[0]) * std::size_t(counts_[1]) * std::size_t(counts_[2]), -1);
+    members_.reset(counts_, n);
     // The most list partners a sphere can have: spheres whose centres lie within range_ of a
     // point, at close packing (areal 2.31 σ⁻² in projection for gaps below 3σ, scaled by the
     // number of layers the gap holds; 1.42 σ⁻³ in bulk), with a margin.
@@ -78,16 +79,13 @@ class ShellLists {
     entries_.assign(std::size_t(n) * std::size_t(capacity_), Entry{});
     length_.assign(std::size_t(n), 0);
     centre_.assign(std::size_t(n), Vec3<double>::Zero());
-    cell_.assign(std::size_t(n), -1);
-    next_.assign(std::size_t(n), -1);
-    previous_.assign(std::size_t(n), -1);
   }
 
   /// Puts sphere `i` at `r` into the structure without building lists (`finish_insertion` builds
   /// them all once every sphere is in).
   void insert(Index i, const Vec3<double>& r) {
     centre_[std::size_t(i)] = r;
-    link(i, cell_index_of(r));
+    members_.link(i, cell_index_of(r));
   }
 
   /// Builds every list from the centres given by `insert`.
@@ -140,8 +138,7 @@ class ShellLists {
       if (periodic_[std::size_t(a)]) folded[a] = detail::fold_into_box(r[a], lengths_[a]);
     }
     centre_[std::size_t(i)] = folded;
-    unlink(i);
-    link(i, cell_index_of(folded));
+    members_.move(i, cell_index_of(folded));
     for_each_centre_near(i, [&](std::int32_t j, const Vec3<double>& shift) { add_pair(i, j, shift); });
     return folded - r;
   }
@@ -173,7 +170,7 @@ class ShellLists {
   template <class F>
   void for_each_centre_near(Index i, F&& f) const {
     const Vec3<double>& ci = centre_[std::size_t(i)];
-    const std::array<int, 3> at = coordinates(cell_[std::size_t(i)]);
+    const std::array<int, 3> at = members_.coordinates(members_.cell_of(i));
     std::array<int, 3> low{}, high{};
     for (int a = 0; a < 3; ++a) {
       // With fewer than three cells along an axis every cell is adjacent: visit each once.
@@ -191,7 +188,7 @@ class ShellLists {
                                      ? (at[std::size_t(a)] + offset[std::size_t(a)] + n) % n
                                      : offset[std::size_t(a)];
           }
-          for (std::int32_t j = head_[std::size_t(flat(to))]; j >= 0; j = next_[std::size_t(j)]) {
+          for (std::int32_t j = members_.first(members_.flat(to)); j >= 0; j = members_.next(j)) {
             if (j == i) continue;
             Vec3<double> d = ci - centre_[std::size_t(j)];
             Vec3<double> shift = Vec3<double>::Zero();
@@ -231,13 +228,6 @@ class ShellLists {
     }
   }
 
-  [[nodiscard]] std::array<int, 3> coordinates(Index c) const {
-    return {int(c % counts_[0]), int((c / counts_[0]) % counts_[1]),
-            int(c / (Index(counts_[0]) * counts_[1]))};
-  }
-  [[nodiscard]] Index flat(const std::array<int, 3>& at) const {
-    return at[0] + Index(counts_[0]) * (at[1] + Index(counts_[1]) * at[2]);
-  }
   [[nodiscard]] Index cell_index_of(const Vec3<double>& r) const {
     std::array<int, 3> at{};
     for (int a = 0; a < 3; ++a) {
@@ -246,27 +236,8 @@ class ShellLists {
       at[std::size_t(a)] =
           std::clamp(static_cast<int>(x / cell_length_[a]), 0, counts_[std::size_t(a)] - 1);
     }
-    return flat(at);
+    return members_.flat(at);
   }
-  void link(Index i, Index c) {
-    const std::int32_t first = head_[std::size_t(c)];
-    next_[std::size_t(i)] = first;
-    previous_[std::size_t(i)] = -1;
-    if (first >= 0) previous_[std::size_t(first)] = std::int32_t(i);
-    head_[std::size_t(c)] = std::int32_t(i);
-    cell_[std::size_t(i)] = std::int32_t(c);
-  }
-  void unlink(Index i) {
-    const std::int32_t after = next_[std::size_t(i)];
-    const std::int32_t before = previous_[std::size_t(i)];
-    if (before >= 0) {
-      next_[std::size_t(before)] = after;
-    } else {
-      head_[std::size_t(cell_[std::size_t(i)])] = after;
-    }
-    if (after >= 0) previous_[std::size_t(after)] = before;
-  }
-
   bool planar_ = true;
   std::array<bool, 3> periodic_{};
   Vec3<double> lengths_ = Vec3<double>::Zero();
@@ -277,7 +248,7 @@ class ShellLists {
   std::vector<Entry> entries_;  // capacity_ slots per sphere
   std::vector<int> length_;
   std::vector<Vec3<double>> centre_;
-  std::vector<std::int32_t> head_, cell_, next_, previous_;
+  detail::CellMembership members_;
 };
 
 }  // namespace granlayer

@@ -1,0 +1,81 @@
+// Whole-run throughput of the event-driven engine: sphere–sphere collisions per second of an
+// elastic slab (H = 1.75σ), for both neighbour schemes, over a size ladder at ρ = 0.60 and 0.75
+// and a density ladder at N = 2048. Each state is melted from the lattice start (20 collisions
+// per sphere) before timing; the timed loop runs on from there, so later iterations continue
+// the same trajectory. Items are sphere–sphere collisions; plate collisions and neighbour
+// events are reported per collision as counters.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <utility>
+
+#include "granlayer/engine/event_driven.hpp"
+#include "granlayer/geometry/density.hpp"
+#include "granlayer/init/lattice_placement.hpp"
+#include "granlayer/init/velocities.hpp"
+
+using namespace granlayer;
+
+namespace {
+
+struct Cells : HardSpherePolicies {
+  using neighbors = CellCrossing;
+};
+struct Lists : HardSpherePolicies {
+  using neighbors = ShellLists;
+};
+
+template <class Policies>
+std::unique_ptr<EventDrivenEngine<Slab<>, Policies>> melted_slab(Index n, double density) {
+  const Slab<> slab = square_slab_for_density<double>(n, density);
+  Random random(2048);
+  const Matrix3X<double> r = lattice_placement(slab, n, random);
+  Matrix3X<double> v(3, n);
+  thermal_velocities(v, 1.0, random);
+  auto engine = std::make_unique<EventDrivenEngine<Slab<>, Policies>>(
+      slab, r, v, HardSphereCollision<>{}, EventDrivenOptions{.skin = 0.2});
+  engine->run_collisions(20 * n);
+  return engine;
+}
+
+template <class Policies>
+void run(benchmark::State& state, Index n, double density) {
+  auto engine = melted_slab<Policies>(n, density);
+  const EventCounts before = engine->counts();
+  const std::int64_t per_iteration = std::max<std::int64_t>(1000, n);
+  for (auto _ : state) engine->run_collisions(per_iteration);
+  const EventCounts after = engine->counts();
+  const double collisions = double(after.collisions - before.collisions);
+  state.SetItemsProcessed(after.collisions - before.collisions);
+  state.counters["wall_per_collision"] = double(after.wall_collisions - before.wall_collisions) / collisions;
+  state.counters["exits_per_collision"] = double(after.cell_crossings - before.cell_crossings) / collisions;
+  state.counters["stale_per_collision"] = double(after.stale - before.stale) / collisions;
+}
+
+template <class Policies>
+void BM_EventDriven_SizeLadder(benchmark::State& state) {
+  run<Policies>(state, state.range(0), double(state.range(1)) / 100.0);
+}
+
+template <class Policies>
+void BM_EventDriven_DensityLadder(benchmark::State& state) {
+  run<Policies>(state, 2048, double(state.range(0)) / 100.0);
+}
+
+}  // namespace
+
+BENCHMARK_TEMPLATE(BM_EventDriven_SizeLadder, Cells)
+    ->ArgsProduct({benchmark::CreateRange(512, 131072, 4), {60, 75}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_SizeLadder, Lists)
+    ->ArgsProduct({benchmark::CreateRange(512, 131072, 4), {60, 75}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_DensityLadder, Cells)
+    ->DenseRange(30, 85, 5)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_DensityLadder, Lists)
+    ->DenseRange(30, 85, 5)
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
