@@ -26,4 +26,5 @@ endfunction()
 
 granlayer_benchmark(cell_grid)
 granlayer_benchmark(psi8)
+granlayer_benchmark(event_queue)
 granlayer_benchmark(event_driven "SizeLadder.*/512/75$")

@@ -18,7 +18,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <queue>
 #include <vector>
 
@@ -69,36 +68,41 @@ class LazyPriorityQueue {
   std::vector<std::uint32_t> version_;
 };
 
-// Pre-drawn randomness, cycled: long enough (2^20 events) that the cycle does not matter.
+// Pre-drawn randomness, cycled: long enough (2^20 events) that the cycle does not matter, and
+// the same for every N and every model.
 struct Workload {
   static constexpr std::size_t length = std::size_t{1} << 20;
-  std::vector<double> delays;         // 2 per event, Exp(mean 1)
-  std::vector<std::uint32_t> partners;
+  std::vector<double> delays;        // 2 per event, Exp(mean 1)
+  std::vector<std::uint32_t> bits;   // 1 per event, uniform: the partner, see partner()
+
+  // Partner in [0, n) by multiply-shift: one multiplication in the timed loop, and a bias of
+  // at most n / 2^32 (2^-12 at the largest N), irrelevant here.
+  [[nodiscard]] Index partner(std::size_t k, Index n) const {
+    return static_cast<Index>((std::uint64_t{bits[k]} * static_cast<std::uint64_t>(n)) >> 32);
+  }
 };
 
-const Workload& workload(Index n) {
-  static std::map<Index, Workload> cache;
-  auto found = cache.find(n);
-  if (found == cache.end()) {
-    granlayer::Random random(1993, static_cast<std::uint64_t>(n));
-    Workload w;
-    w.delays.resize(2 * Workload::length);
-    w.partners.resize(Workload::length);
-    for (double& d : w.delays) d = -std::log1p(-random.uniform());
-    for (std::uint32_t& p : w.partners) {
-      p = static_cast<std::uint32_t>(random.below(static_cast<std::uint64_t>(n)));
-    }
-    found = cache.emplace(n, std::move(w)).first;
-  }
-  return found->second;
+const Workload& workload() {
+  static const Workload w = [] {
+    granlayer::Random random(1993);
+    Workload drawn;
+    drawn.delays.resize(2 * Workload::length);
+    drawn.bits.resize(Workload::length);
+    for (double& d : drawn.delays) d = -std::log1p(-random.uniform());
+    for (std::uint32_t& b : drawn.bits) b = static_cast<std::uint32_t>(random() >> 32);
+    return drawn;
+  }();
+  return w;
 }
 
 template <class Queue>
 void BM_EventQueue_Hold(benchmark::State& state) {
   const Index n = state.range(0);
-  const Workload& w = workload(n);
+  const Workload& w = workload();
   Queue queue(n);
-  for (Index i = 0; i < n; ++i) queue.schedule(i, w.delays[static_cast<std::size_t>(i) % w.delays.size()]);
+  for (Index i = 0; i < n; ++i) {
+    queue.schedule(i, w.delays[static_cast<std::size_t>(i) % w.delays.size()]);
+  }
 
   double clock = 0.0;
   std::size_t k = 0;
@@ -108,7 +112,7 @@ void BM_EventQueue_Hold(benchmark::State& state) {
     in_order = in_order && e.time >= clock;
     clock = e.time;
     queue.schedule(e.particle, clock + w.delays[2 * k]);
-    queue.schedule(static_cast<Index>(w.partners[k]), clock + w.delays[2 * k + 1]);
+    queue.schedule(w.partner(k, n), clock + w.delays[2 * k + 1]);
     k = (k + 1) % Workload::length;
   };
 
@@ -120,7 +124,8 @@ void BM_EventQueue_Hold(benchmark::State& state) {
   if (!in_order) state.SkipWithError("an event came out before the clock");
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
   if constexpr (requires { queue.entries(); }) {
-    state.counters["entries_per_particle"] = static_cast<double>(queue.entries()) / static_cast<double>(n);
+    state.counters["entries_per_particle"] =
+        static_cast<double>(queue.entries()) / static_cast<double>(n);
   }
 }
 

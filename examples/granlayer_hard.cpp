@@ -26,11 +26,12 @@
 using namespace granlayer;
 
 namespace {
-struct MeasuredPolicies : HardSpherePolicies {
+struct MeasuredListPolicies : HardSpherePolicies {
+  using neighbors = ShellLists;
   using observer = CollisionalPressure;
 };
-struct MeasuredListPolicies : MeasuredPolicies {
-  using neighbors = ShellLists;
+struct MeasuredCellPolicies : MeasuredListPolicies {
+  using neighbors = CellCrossing;
 };
 }  // namespace
 
@@ -47,7 +48,7 @@ struct Scene {
   long collisions = -1;   // default: 100 collisions per sphere
   std::uint64_t seed = 1;
   std::string geometry = "slab";
-  std::string neighbors = "cells";
+  std::string neighbors = "list";
   double skin = 0.1;
   double tc = -1;         // default: 0 if elastic, 1e-5 otherwise
   bool json = false;
@@ -223,7 +224,7 @@ int main(int argc, char** argv) {
       }
       const Index n = scene.n ? Index(*scene.n) : number_for_density(slab, scene.density);
       results = scene.neighbors == "list" ? run<MeasuredListPolicies>(slab, n, scene)
-                                          : run<MeasuredPolicies>(slab, n, scene);
+                                          : run<MeasuredCellPolicies>(slab, n, scene);
     } else {
       PeriodicBox<> box{.lx = 1, .ly = 1, .lz = 1};
       if (scene.n) {
@@ -233,7 +234,7 @@ int main(int argc, char** argv) {
       }
       const Index n = scene.n ? Index(*scene.n) : number_for_density(box, scene.density);
       results = scene.neighbors == "list" ? run<MeasuredListPolicies>(box, n, scene)
-                                          : run<MeasuredPolicies>(box, n, scene);
+                                          : run<MeasuredCellPolicies>(box, n, scene);
     }
     print(results, scene, scene.json);
   } catch (const std::exception& error) {

@@ -21,6 +21,9 @@ struct CellPolicies : HardSpherePolicies {
 struct ListPolicies : HardSpherePolicies {
   using neighbors = ShellLists;
 };
+struct HeapPolicies : ListPolicies {
+  using queue = IndexedHeap<4>;
+};
 
 template <class Policies, class G>
 EventDrivenEngine<G, Policies> thermal_start(const G& g, Index n, std::uint64_t seed,
@@ -89,7 +92,7 @@ TEMPLATE_TEST_CASE("three spheres meeting at one instant are all resolved",
 }
 
 TEMPLATE_TEST_CASE("an elastic slab conserves energy and in-plane momentum, with no overlap",
-                   "[event_driven][physics]", CellPolicies, ListPolicies) {
+                   "[event_driven][physics]", CellPolicies, ListPolicies, HeapPolicies) {
   // Exact dynamics conserve energy up to rounding: each collision changes it by a few ulps, so
   // after K collisions the relative change is of order sqrt(K)·1e-16; 1e-11 for 3e5 is generous
   // yet ten thousand times tighter than any integrator error would be.
@@ -172,16 +175,63 @@ TEST_CASE("bad engine input is refused naming the parameter", "[event_driven][er
   CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {}, {.tc_duration = -1}), ParameterError);
 }
 
-TEST_CASE("cell and list schemes give the same trajectory", "[event_driven]") {
+TEST_CASE("cell and list schemes, heap and calendar queues give the same trajectory",
+          "[event_driven]") {
   // The same exact dynamics by two neighbour schemes: equal up to rounding, compared before
   // chaos amplifies it (three collisions per sphere).
   const Slab<> slab = square_slab_for_density<double>(400, 0.75);
   auto cells = thermal_start<CellPolicies>(slab, 400, 25);
   auto lists = thermal_start<ListPolicies>(slab, 400, 25, {}, {.skin = 0.15});
+  auto heap = thermal_start<HeapPolicies>(slab, 400, 25, {}, {.skin = 0.15});
   cells.run_collisions(600);
   lists.run_collisions(600);
+  heap.run_collisions(600);
+  // Same neighbour scheme, same events in the same order: identical to the last bit.
+  CHECK(heap.positions() == lists.positions());
   CHECK_THAT(lists.time(), WithinRel(cells.time(), 1e-9));
   const Matrix3X<double> d = slab.lx * ((lists.positions() - cells.positions()) / slab.lx).array().round().matrix();
   CHECK((lists.positions() - cells.positions() - d).cwiseAbs().maxCoeff() < 1e-7);
   lists.check_invariants();
+}
+
+TEMPLATE_TEST_CASE("grazing collisions deflect by the exact angle", "[event_driven][stability]",
+                   CellPolicies, ListPolicies) {
+  // Sphere 0 moves along x at unit speed past sphere 1 at rest with impact parameter b. At
+  // contact the normal makes angle asin(b) with x, and the elastic rule gives sphere 1 the
+  // normal component: speed cos(asin b) = √(1 − b²). As b → 1 the exchange vanishes smoothly;
+  // beyond b = 1 there is no collision.
+  const PeriodicBox<> box{.lx = 12, .ly = 12, .lz = 12};
+  for (const double b : {0.5, 0.99, 0.999999, 1 - 1e-12, 1 + 1e-12}) {
+    Matrix3X<double> r(3, 2);
+    Matrix3X<double> v(3, 2);
+    r << 2, 6, 6, 6 + b, 6, 6;
+    v << 1, 0, 0, 0, 0, 0;
+    EventDrivenEngine<PeriodicBox<>, TestType> engine(box, r, v);
+    engine.run_until(5.0);
+    CAPTURE(b);
+    const double expected = b < 1 ? std::sqrt(1 - b * b) : 0.0;
+    CHECK_THAT(engine.velocities().col(1).norm(), WithinAbs(expected, 1e-9));
+    CHECK_THAT(engine.kinetic_energy(), WithinRel(0.5, 1e-14));
+    CHECK(engine.counts().collisions == (b < 1 ? 1 : 0));
+  }
+}
+
+TEMPLATE_TEST_CASE("spheres touching each other or a plate at the start are handled",
+                   "[event_driven][stability]", CellPolicies, ListPolicies) {
+  // A pair exactly in contact and approaching collides at t = 0; a sphere exactly on the plate
+  // moving into it bounces at t = 0; neither sticks or collides twice at the same instant.
+  const Slab<> slab{.lx = 10, .ly = 10, .height = 1.75};
+  Matrix3X<double> r(3, 3);
+  Matrix3X<double> v(3, 3);
+  r << 3, 4, 7, 5, 5, 5, 0.875, 0.875, 0.5;
+  v << 1, -1, 0.2, 0, 0, 0.1, 0, 0, -1;
+  EventDrivenEngine<Slab<>, TestType> engine(slab, r, v);
+  engine.run_until(1e-9);
+  CHECK(engine.counts().collisions == 1);
+  CHECK(engine.counts().wall_collisions == 1);
+  CHECK(engine.velocities()(0, 0) == -1.0);
+  CHECK(engine.velocities()(2, 2) == 1.0);
+  engine.run_until(3.0);
+  CHECK(engine.max_overlap() < 1e-12);
+  engine.check_invariants();
 }

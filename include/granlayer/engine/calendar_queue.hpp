@@ -15,7 +15,10 @@
 ///  - the *overflow*: an unsorted array of the events at or after window_end.
 ///
 /// When the current set runs dry, the next non-empty bucket becomes current (its events go into
-/// the heap); when the buckets run out, the window is rebuilt from the overflow.
+/// the heap); when the buckets run out, the window is rebuilt from the overflow. A window can
+/// also go stale: when the engine shifts every time back to a new origin, all events fall
+/// before the window and would pile up in the heap for good. So an oversized heap sends every
+/// event back to the overflow for a rebuild (once enough operations have paid for it).
 ///
 /// **Bucket width rule.** At a rebuild all m events are in the overflow. Let t_min be the
 /// earliest, t_half the median (the ceil(m/2)-th) and t_far the 97th percentile. The bucket
@@ -27,13 +30,13 @@
 ///    width: a few events at 1e300, or any minority of them, leave it right for the bulk.
 ///  - The far percentile sets how long the window lasts, hence how often the O(m) rebuild comes
 ///    round. In the engine's hold pattern (each event re-predicts two particles at now +
-///    Exp(τ)) a rebuild then costs about 0.3 element moves per event, against 1.5 for a window
-///    ending at the median (measured in the benchmark's set-up; 0.99 gains little more).
+///    Exp(τ)) rebuilds then handle about 0.3 overflow entries per event, against 1.5 for a
+///    window ending at the median (counted in the benchmark's set-up; 0.99 gains little more).
 ///    Outliers at the far percentile only stretch the window to the cap.
 ///  - The bucket count is tied to m, not n: a rebuild costs O(m) and scanning the window's
 ///    buckets O(8 ceil(m/2)), and before the window can run out again the ceil(m/2) events
-///    inside it must each be moved or cancelled by an operation. So the cost per operation is
-///    O(1) amortised whatever the times, not only for well-behaved ones.
+///    inside it must each be moved or cancelled by an operation. So rebuilds cost O(1)
+///    amortised per operation whatever the times, not only for well-behaved ones.
 ///  - If t_half = t_min (more than half the events tie at the earliest time), or the spread
 ///    is beyond what a double can divide (times near ±1.8e308, or a width that underflows),
 ///    the window is a single bucket up to t_half: the heap orders that half by itself.
@@ -41,7 +44,8 @@
 /// Operations are O(1) expected when times are spread like the event-driven case (now + a
 /// positive delay). Heavy clustering inside one bucket degrades to the heap's O(log k) for the
 /// k events in it; never worse than O(log N) per operation, amortised, since every window,
-/// the fallback included, holds at least half of the events of its rebuild.
+/// the fallback included, holds at least half of the events of its rebuild, and a restart
+/// waits until the operations since the last rebuild have paid for it.
 
 #include <algorithm>
 #include <cassert>
@@ -80,6 +84,7 @@ class CalendarQueue {
       cancel(particle);
       return;
     }
+    ++operations_since_rebuild_;
     const auto id = static_cast<std::int32_t>(particle);
     Node& n = node(id);
     const std::int32_t destination = locate(time);
@@ -100,12 +105,17 @@ class CalendarQueue {
     }
     n.time = time;
     put_in(id, destination);
-    if (current_.empty()) refill();
+    if (current_.empty()) {
+      refill();
+    } else if (destination == in_current && current_is_oversized()) {
+      restart_window();
+    }
   }
 
   /// Removes particle `particle`'s event (its time becomes +∞); no-op if it had none.
   void cancel(Index particle) {
     assert(particle >= 0 && particle < particle_count());
+    ++operations_since_rebuild_;
     const auto id = static_cast<std::int32_t>(particle);
     Node& n = node(id);
     if (n.where == unscheduled) return;
@@ -139,6 +149,10 @@ class CalendarQueue {
   /// Number of buckets in the current window (0 before the first event): for tests and tuning.
   [[nodiscard]] Index bucket_count() const noexcept { return bucket_count_; }
 
+  /// Number of events in the current set, the heap part: for tests and tuning. A handful in
+  /// steady state; it grows only under exact ties or while a stale window is being replaced.
+  [[nodiscard]] Index current_count() const noexcept { return current_.size(); }
+
   /// Every particle back to +∞, in O(n).
   void clear() noexcept {
     std::fill(nodes_.begin(), nodes_.end(), Node{});
@@ -146,6 +160,7 @@ class CalendarQueue {
     current_.clear();
     overflow_.clear();
     size_ = 0;
+    operations_since_rebuild_ = 0;
     start_empty_window();
   }
 
@@ -162,6 +177,8 @@ class CalendarQueue {
   static constexpr double far_quantile = 0.97;       // the window reaches this quantile ...
   static constexpr double max_window_stretch = 8.0;  // ... or this many times the median span
   static constexpr double max_bucket_count = double{std::numeric_limits<std::int32_t>::max() / 2};
+  // A current heap larger than this plus size/16 may mean a stale window (current_is_oversized).
+  static constexpr Index oversized_current_base = 64;
 
   // Everything the queue keeps per particle, together: moving an event touches one node.
   struct Node {
@@ -257,9 +274,41 @@ class CalendarQueue {
     rebuild_window();
   }
 
+  // A window can go stale: if every time is shifted back (the engine moving its time origin
+  // to the present), all events land before the window and pile up in the heap, which then
+  // never drains. An oversized heap is the sign; the operations since the last rebuild must
+  // also cover the cost of a new one, so that a heap that is large for good reason (mass ties)
+  // costs O(1) amortised per operation, not a rebuild each time.
+  [[nodiscard]] bool current_is_oversized() const noexcept {
+    return current_.size() > oversized_current_base + size_ / 16 &&
+           operations_since_rebuild_ >= size_ + bucket_count_ / 8;
+  }
+
+  // Every event back to the overflow, then a rebuild as if the window had run out.
+  void restart_window() {
+    for (std::int32_t bucket = current_bucket_ + 1; bucket < bucket_count_; ++bucket) {
+      std::int32_t& head = bucket_head_[static_cast<std::size_t>(bucket)];
+      for (std::int32_t id = head; id != end_of_list;) {
+        const std::int32_t following = node(id).next;
+        put_in(id, in_overflow);
+        id = following;
+      }
+      head = end_of_list;
+    }
+    current_.for_each_event([&](Index particle, double time) {
+      const auto id = static_cast<std::int32_t>(particle);
+      node(id).where = in_overflow;
+      node(id).next = static_cast<std::int32_t>(overflow_.size());
+      overflow_.push_back(OverflowEntry{time, id});
+    });
+    current_.clear();
+    rebuild_window();
+  }
+
   // All events are in the overflow: choose a new window by the width rule (file comment) and
   // move the events inside it to the buckets and the current heap.
   void rebuild_window() {
+    operations_since_rebuild_ = 0;
     const std::size_t count = overflow_.size();
     scratch_.resize(count);
     double earliest = infinity;
@@ -354,6 +403,7 @@ class CalendarQueue {
   std::vector<std::int32_t> bucket_head_;   // first particle of each bucket's list
   std::vector<OverflowEntry> overflow_;     // events at or after window_end_, unsorted
   Index size_ = 0;                          // particles with a finite time
+  Index operations_since_rebuild_ = 0;      // schedule and cancel calls
   IndexedHeap<4> current_;                  // events at or before the current bucket
   double base_ = 0.0;                       // start of the window (time unit)
   double inverse_width_ = 1.0;              // 1 / bucket width

@@ -22,6 +22,7 @@
 ///    `tc_duration` of either sphere's previous collision is elastic, which bounds the collision
 ///    rate of a collapsing cluster.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -60,12 +61,15 @@ struct EventDrivenOptions {
 
 /// The policies of an event-driven scene. Derive and override only what differs:
 /// `struct Measured : HardSpherePolicies { using observer = CollisionalPressure; };`
+/// The defaults are the fastest measured at the paper's densities (docs/performance.md):
+/// shell lists win from ρ ≈ 0.55 on (cell lists in dilute gases), the calendar queue beats the
+/// heap.
 struct HardSpherePolicies {
-  using neighbors = CellCrossing;           ///< CellCrossing or ShellLists
+  using neighbors = ShellLists;             ///< ShellLists or CellCrossing
   using forcing = NoForcing;                ///< an EventForcing
   using dissipation = InelasticCollisions;  ///< a DissipationPolicy
   using observer = NoObserver;              ///< told of every velocity change
-  using queue = IndexedHeap<4>;             ///< a ParticleEventQueue
+  using queue = DefaultEventQueue;          ///< a ParticleEventQueue (CalendarQueue)
 };
 
 /// What happened in a run so far.
@@ -132,15 +136,23 @@ class EventDrivenEngine {
     last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
     events_.assign(std::size_t(n), Event{});
     for (Index i = 0; i < n; ++i) {
-      Vec3<double> p = geometry_.wrap(positions.col(i).eval());
+      const Vec3<double> p = geometry_.wrap(positions.col(i).eval());
       if (!geometry_.contains_center(p) || !p.allFinite() || !velocities.col(i).allFinite()) {
         throw ParameterError("positions", "granlayer: sphere " + std::to_string(i) +
                                               " starts outside the box or with a non-finite "
                                               "position or velocity");
       }
-      sphere(i).r = p;
-      sphere(i).v = velocities.col(i);
-      neighbors_.insert(i, p);
+    }
+    // Spheres are stored in Z order of their starting positions, so that spheres close in
+    // space are close in memory and a prediction's neighbours share cache lines. Outputs are
+    // returned in the caller's order.
+    user_of_slot_ = spatial_order(positions);
+    for (Index k = 0; k < n; ++k) {
+      const Index i = user_of_slot_[std::size_t(k)];
+      const Vec3<double> p = geometry_.wrap(positions.col(i).eval());
+      sphere(k).r = p;
+      sphere(k).v = velocities.col(i);
+      neighbors_.insert(k, p);
     }
     if constexpr (requires { neighbors_.finish_insertion(); }) neighbors_.finish_insertion();
     for (Index i = 0; i < n; ++i) predict(i);
@@ -206,6 +218,14 @@ class EventDrivenEngine {
         break;
     }
     if (++events_since_rebase_ >= options_.rebase_interval) rebase_clock();
+#ifndef NDEBUG
+    // Debug builds check the whole state now and then: O(N) every 16 N events keeps the cost
+    // per event bounded while catching a broken invariant soon after it breaks.
+    if (++events_since_check_ >= 16 * std::max<Index>(size(), 64)) {
+      events_since_check_ = 0;
+      check_invariants();
+    }
+#endif
     return true;
   }
 
@@ -215,16 +235,16 @@ class EventDrivenEngine {
   [[nodiscard]] const EventCounts& counts() const { return counts_; }
   [[nodiscard]] const G& geometry() const { return geometry_; }
 
-  /// Positions at the current time, folded into the box.
+  /// Positions at the current time, folded into the box, in the order they were given.
   [[nodiscard]] Matrix3X<double> positions() const {
     Matrix3X<double> p(3, size());
-    for (Index i = 0; i < size(); ++i) p.col(i) = geometry_.wrap(position_now(i));
+    for (Index k = 0; k < size(); ++k) p.col(user_of_slot_[std::size_t(k)]) = geometry_.wrap(position_now(k));
     return p;
   }
-  /// Velocities (current: velocities change only at events).
+  /// Velocities (current: velocities change only at events), in the order they were given.
   [[nodiscard]] Matrix3X<double> velocities() const {
     Matrix3X<double> v(3, size());
-    for (Index i = 0; i < size(); ++i) v.col(i) = sphere(i).v;
+    for (Index k = 0; k < size(); ++k) v.col(user_of_slot_[std::size_t(k)]) = sphere(k).v;
     return v;
   }
 
@@ -263,11 +283,13 @@ class EventDrivenEngine {
       const Vec3<double> p = position_now(i);
       if constexpr (PlateGeometry<G>) {
         if (p.z() < geometry_.z_min() - tolerance || p.z() > geometry_.z_max() + tolerance) {
-          fail("sphere " + std::to_string(i) + " is outside the plates");
+          fail("sphere " + std::to_string(user_of_slot_[std::size_t(i)]) + " is outside the plates");
         }
       }
       neighbors_.check(i, p, tolerance);
-      if (queue_.time_of(i) < clock_) fail("sphere " + std::to_string(i) + " has an event in the past");
+      if (queue_.time_of(i) < clock_) {
+        fail("sphere " + std::to_string(user_of_slot_[std::size_t(i)]) + " has an event in the past");
+      }
     }
     const double overlap = max_overlap();
     if (overlap > tolerance) fail("spheres overlap by " + detail::format_value(overlap));
@@ -307,6 +329,31 @@ class EventDrivenEngine {
 
   [[noreturn]] static void fail(const std::string& what) {
     throw RuntimeError("granlayer: event-driven engine invariant violated: " + what);
+  }
+
+  // Sphere indices in Z (Morton) order of their positions on a grid of one diameter.
+  [[nodiscard]] std::vector<Index> spatial_order(const Matrix3X<double>& positions) const {
+    auto spread = [](std::uint64_t x) {  // 21 bits → every third bit
+      x &= 0x1fffff;
+      x = (x | x << 32) & 0x1f00000000ffffULL;
+      x = (x | x << 16) & 0x1f0000ff0000ffULL;
+      x = (x | x << 8) & 0x100f00f00f00f00fULL;
+      x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+      x = (x | x << 2) & 0x1249249249249249ULL;
+      return x;
+    };
+    const Index n = positions.cols();
+    std::vector<std::uint64_t> key(static_cast<std::size_t>(n));
+    for (Index i = 0; i < n; ++i) {
+      const Vec3<double> p = geometry_.wrap(positions.col(i).eval()) / geometry_.diameter;
+      key[std::size_t(i)] = spread(std::uint64_t(p.x())) | spread(std::uint64_t(p.y())) << 1 |
+                            spread(std::uint64_t(p.z())) << 2;
+    }
+    std::vector<Index> order(static_cast<std::size_t>(n));
+    for (Index i = 0; i < n; ++i) order[std::size_t(i)] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](Index a, Index b) { return key[std::size_t(a)] < key[std::size_t(b)]; });
+    return order;
   }
 
   [[nodiscard]] Sphere& sphere(Index i) { return spheres_[std::size_t(i)]; }
@@ -488,7 +535,8 @@ class EventDrivenEngine {
   Random random_;
   Queue queue_;
 
-  std::vector<Sphere> spheres_;
+  std::vector<Sphere> spheres_;     // in storage order (see spatial_order)
+  std::vector<Index> user_of_slot_;  // storage slot → the caller's sphere index
   std::vector<double> last_collision_;
   std::vector<Event> events_;
 
@@ -497,6 +545,7 @@ class EventDrivenEngine {
   double clock_ = 0;   // time since the last rebase
   double offset_ = 0;  // time of the last rebase
   std::int64_t events_since_rebase_ = 0;
+  std::int64_t events_since_check_ = 0;  // debug builds only
   EventCounts counts_;
 };
 

@@ -24,9 +24,9 @@ namespace granlayer {
 /// Why 4 is the default: a 4-ary heap is half as deep as a binary one, and a node's four
 /// children (16 bytes each) span one or two cache lines, so once the heap outgrows the cache
 /// a level costs one or two misses for four comparisons. In the hold benchmark
-/// (`benchmarks/event_queue_benchmark.cpp`) d = 2 and d = 4 are level up to N ≈ 16k, d = 4
-/// is 0–15 % faster from 65k to 1M, and d = 8 is slower at every size. Aligning each group of
-/// four children to a cache line made no measurable difference, so the heap uses a plain vector.
+/// (`benchmarks/event_queue_benchmark.cpp`, N = 512 … 1M) d = 4 was never clearly slower than
+/// d = 2 and up to ~12 % faster, d = 8 was slower at every size. Aligning each group of four
+/// children to a cache line made no measurable difference, so the heap uses a plain vector.
 template <int Arity = 4>
 class IndexedHeap {
   static_assert(Arity >= 2, "IndexedHeap: Arity must be at least 2");
@@ -59,7 +59,7 @@ class IndexedHeap {
       return;
     }
     // The particle index is the same, so its time alone decides which way the entry moves.
-    const double old_time = heap_[static_cast<std::size_t>(slot)].time;
+    const double old_time = entry_at(slot).time;
     if (time < old_time) {
       sift_up(slot, Entry{time, id});
     } else if (time > old_time) {
@@ -85,7 +85,7 @@ class IndexedHeap {
   [[nodiscard]] double time_of(Index particle) const noexcept {
     assert(particle >= 0 && particle < particle_count());
     const std::int32_t slot = slot_of_[static_cast<std::size_t>(particle)];
-    return slot == not_in_heap ? infinity : heap_[static_cast<std::size_t>(slot)].time;
+    return slot == not_in_heap ? infinity : entry_at(slot).time;
   }
 
   /// Number of particles with a finite event time.
@@ -95,11 +95,21 @@ class IndexedHeap {
   [[nodiscard]] bool empty() const noexcept { return heap_.empty(); }
 
   /// The n the queue was built for.
-  [[nodiscard]] Index particle_count() const noexcept { return static_cast<Index>(slot_of_.size()); }
+  [[nodiscard]] Index particle_count() const noexcept {
+    return static_cast<Index>(slot_of_.size());
+  }
+
+  /// Calls `visit(particle, time)` for every scheduled event, in no particular order.
+  template <class Visit>
+  void for_each_event(Visit&& visit) const {
+    for (const Entry& entry : heap_) visit(static_cast<Index>(entry.particle), entry.time);
+  }
 
   /// Every particle back to +∞, in O(size()).
   void clear() noexcept {
-    for (const Entry& entry : heap_) slot_of_[static_cast<std::size_t>(entry.particle)] = not_in_heap;
+    for (const Entry& entry : heap_) {
+      slot_of_[static_cast<std::size_t>(entry.particle)] = not_in_heap;
+    }
     heap_.clear();
   }
 
@@ -117,6 +127,10 @@ class IndexedHeap {
     return a.time < b.time || (a.time == b.time && a.particle < b.particle);
   }
 
+  [[nodiscard]] const Entry& entry_at(std::int32_t slot) const noexcept {
+    return heap_[static_cast<std::size_t>(slot)];
+  }
+
   void place(std::int32_t slot, const Entry& entry) noexcept {
     heap_[static_cast<std::size_t>(slot)] = entry;
     slot_of_[static_cast<std::size_t>(entry.particle)] = slot;
@@ -126,7 +140,7 @@ class IndexedHeap {
   void sift_up(std::int32_t slot, const Entry& moving) noexcept {
     while (slot > 0) {
       const std::int32_t parent = (slot - 1) / Arity;
-      const Entry& above = heap_[static_cast<std::size_t>(parent)];
+      const Entry& above = entry_at(parent);
       if (!earlier(moving, above)) break;
       place(slot, above);
       slot = parent;
@@ -142,11 +156,9 @@ class IndexedHeap {
       const std::int32_t end = first + Arity < count ? first + Arity : count;
       std::int32_t best = first;
       for (std::int32_t child = first + 1; child < end; ++child) {
-        if (earlier(heap_[static_cast<std::size_t>(child)], heap_[static_cast<std::size_t>(best)])) {
-          best = child;
-        }
+        if (earlier(entry_at(child), entry_at(best))) best = child;
       }
-      const Entry& smallest = heap_[static_cast<std::size_t>(best)];
+      const Entry& smallest = entry_at(best);
       if (!earlier(smallest, moving)) break;
       place(slot, smallest);
       slot = best;
@@ -155,7 +167,7 @@ class IndexedHeap {
   }
 
   void erase(std::int32_t slot) noexcept {
-    const Entry removed = heap_[static_cast<std::size_t>(slot)];
+    const Entry removed = entry_at(slot);
     const Entry last = heap_.back();
     heap_.pop_back();
     slot_of_[static_cast<std::size_t>(removed.particle)] = not_in_heap;

@@ -6,19 +6,19 @@
 /// hit or cell crossing); what the event is and with whom lives in the engine. The queue only
 /// orders particles by event time, so that every operation is an update of one key.
 ///
-/// | expression         | result           | meaning                                                 |
-/// |--------------------|------------------|---------------------------------------------------------|
-/// | `Q q(n)`           | —                | particles 0 … n−1 (n ≥ 0), none scheduled (time +∞)     |
-/// | `q.schedule(i, t)` | `void`           | particle i's event is now at t: insert, or move earlier |
-/// |                    |                  | or later; t = +∞ cancels; NaN or −∞ throws              |
-/// |                    |                  | ParameterError naming "time"                            |
-/// | `q.cancel(i)`      | `void`           | particle i has no event (time +∞); no-op if it had none |
-/// | `cq.next()`        | `ScheduledEvent` | the earliest event, not removed; `{no_particle, +∞}` if |
-/// |                    |                  | none. Ties: the smaller particle index comes first      |
-/// | `cq.time_of(i)`    | `double`         | particle i's event time, +∞ if not scheduled            |
-/// | `cq.size()`        | `Index`          | number of particles with a finite event time            |
-/// | `cq.empty()`       | `bool`           | `size() == 0`                                           |
-/// | `q.clear()`        | `void`           | every particle back to +∞                               |
+/// | expression         | result           | meaning                                              |
+/// |--------------------|------------------|------------------------------------------------------|
+/// | `Q q(n)`           | —                | particles 0 … n−1 (n ≥ 0), none scheduled (time +∞)  |
+/// | `q.schedule(i, t)` | `void`           | particle i's event is now at t: insert, or move      |
+/// |                    |                  | earlier or later; t = +∞ cancels; NaN or −∞ throws   |
+/// |                    |                  | ParameterError naming "time"                         |
+/// | `q.cancel(i)`      | `void`           | particle i has no event (time +∞); no-op if none     |
+/// | `cq.next()`        | `ScheduledEvent` | the earliest event, not removed; `{no_particle, +∞}` |
+/// |                    |                  | if none. Ties: the smaller particle index first      |
+/// | `cq.time_of(i)`    | `double`         | particle i's event time, +∞ if not scheduled         |
+/// | `cq.size()`        | `Index`          | number of particles with a finite event time         |
+/// | `cq.empty()`       | `bool`           | `size() == 0`                                        |
+/// | `q.clear()`        | `void`           | every particle back to +∞                            |
 ///
 /// Semantics: times are doubles in the engine's time unit, any value but NaN and −∞. The queue
 /// stores them as given, never computed, so `time_of(i)` and `next().time` return exactly the

@@ -9,8 +9,8 @@
 /// (j in i's list exactly when i is in j's). In the slab the distances are measured in the x–y
 /// plane only: the plates already bound z, so bouncing between them triggers no rebuild. List
 /// centres sit in a grid of cells at least σ + 2δ wide, which finds the new neighbours of a
-/// rebuilt sphere. Each entry carries the periodic shift of the neighbour's image, fixed when
-/// the entry is made; a sphere's position is folded back into the box only at its own rebuild,
+/// rebuilt sphere. Each entry carries the periodic shift of the neighbour's image (−1, 0 or +1
+/// period per axis), fixed when the entry is made; a sphere's position is folded back into the box only at its own rebuild,
 /// when every entry that refers to it is remade.
 
 #include <algorithm>
@@ -77,6 +77,10 @@ class ShellLists {
         planar_ ? 1.16 * std::ceil(double(lengths_[2]) / diameter_) : 1.42;
     capacity_ = static_cast<int>(std::ceil(area_or_volume * most_dense / std::pow(diameter_, planar_ ? 2 : 3))) + 8;
     entries_.assign(std::size_t(n) * std::size_t(capacity_), Entry{});
+    for (int code = 0; code < 27; ++code) {
+      const std::array<int, 3> periods{code % 3 - 1, (code / 3) % 3 - 1, code / 9 - 1};
+      for (int a = 0; a < 3; ++a) shifts_[std::size_t(code)][a] = periods[std::size_t(a)] * lengths_[a];
+    }
     length_.assign(std::size_t(n), 0);
     centre_.assign(std::size_t(n), Vec3<double>::Zero());
   }
@@ -91,7 +95,7 @@ class ShellLists {
   /// Builds every list from the centres given by `insert`.
   void finish_insertion() {
     for (Index i = 0; i < Index(length_.size()); ++i) {
-      for_each_centre_near(i, [&](std::int32_t j, const Vec3<double>& shift) {
+      for_each_centre_near(i, [&](std::int32_t j, std::uint8_t shift) {
         if (j > i) add_pair(i, j, shift);
       });
     }
@@ -102,7 +106,7 @@ class ShellLists {
   void for_each_candidate(Index i, F&& f) const {
     const Entry* list = entries_.data() + std::size_t(i) * std::size_t(capacity_);
     const int count = length_[std::size_t(i)];
-    for (int k = 0; k < count; ++k) f(list[k].partner, list[k].shift);
+    for (int k = 0; k < count; ++k) f(list[k].partner, shifts_[list[k].shift]);
   }
 
   /// Time from now until sphere `i` (at `r`, moving at `v`) is the skin away from its centre.
@@ -139,7 +143,7 @@ class ShellLists {
     }
     centre_[std::size_t(i)] = folded;
     members_.move(i, cell_index_of(folded));
-    for_each_centre_near(i, [&](std::int32_t j, const Vec3<double>& shift) { add_pair(i, j, shift); });
+    for_each_centre_near(i, [&](std::int32_t j, std::uint8_t shift) { add_pair(i, j, shift); });
     return folded - r;
   }
 
@@ -160,10 +164,18 @@ class ShellLists {
   }
 
  private:
+  // 8 bytes: the shift is one of the 27 combinations of −1, 0, +1 periods per axis, kept as an
+  // index into shifts_, so a list stays within a few cache lines.
   struct Entry {
     std::int32_t partner = -1;
-    Vec3<double> shift = Vec3<double>::Zero();
+    std::uint8_t shift = 13;  // the zero shift
   };
+
+  // Code of the shift (sx, sy, sz) ∈ {−1, 0, 1}³ periods, and its opposite.
+  static std::uint8_t shift_code(const std::array<int, 3>& periods) {
+    return std::uint8_t((periods[0] + 1) + 3 * (periods[1] + 1) + 9 * (periods[2] + 1));
+  }
+  static std::uint8_t opposite(std::uint8_t code) { return std::uint8_t(26 - code); }
 
   // Calls f(j, shift) for every j ≠ i whose centre is within range_ of i's (in projection in
   // the slab), with the shift of j's nearest image.
@@ -191,23 +203,25 @@ class ShellLists {
           for (std::int32_t j = members_.first(members_.flat(to)); j >= 0; j = members_.next(j)) {
             if (j == i) continue;
             Vec3<double> d = ci - centre_[std::size_t(j)];
-            Vec3<double> shift = Vec3<double>::Zero();
+            // Centres lie in the box, so the nearest image is at most one period away.
+            std::array<int, 3> periods{0, 0, 0};
             for (int a = 0; a < 3; ++a) {
               if (!periodic_[std::size_t(a)]) continue;
-              shift[a] = lengths_[a] * std::round(d[a] / lengths_[a]);
+              if (d[a] > lengths_[a] / 2) periods[std::size_t(a)] = 1;
+              if (d[a] < -lengths_[a] / 2) periods[std::size_t(a)] = -1;
+              d[a] -= periods[std::size_t(a)] * lengths_[a];
             }
-            d -= shift;
             if (planar_) d.z() = 0;
-            if (d.squaredNorm() < range_ * range_) f(j, shift);
+            if (d.squaredNorm() < range_ * range_) f(j, shift_code(periods));
           }
         }
       }
     }
   }
 
-  void add_pair(Index i, std::int32_t j, const Vec3<double>& shift) {
+  void add_pair(Index i, std::int32_t j, std::uint8_t shift) {
     append(i, {j, shift});
-    append(j, {std::int32_t(i), -shift});
+    append(j, {std::int32_t(i), opposite(shift)});
   }
   void append(Index i, const Entry& entry) {
     int& count = length_[std::size_t(i)];
@@ -246,6 +260,7 @@ class ShellLists {
   Vec3<double> cell_length_ = Vec3<double>::Ones();
   int capacity_ = 0;
   std::vector<Entry> entries_;  // capacity_ slots per sphere
+  std::array<Vec3<double>, 27> shifts_{};
   std::vector<int> length_;
   std::vector<Vec3<double>> centre_;
   detail::CellMembership members_;
