@@ -21,48 +21,16 @@
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/random_placement.hpp"
 #include "granlayer/observe/psi8.hpp"
+#include "scenes.hpp"
 
 namespace {
 
 using granlayer::Index;
 
-template <class S>
-struct Scene {
-  granlayer::Slab<S> slab;
-  granlayer::Matrix3X<S> positions;
-};
-
-struct Lattice {
-  static constexpr double density = 0.75;
-  template <class S>
-  static granlayer::Matrix3X<S> place(const granlayer::Slab<S>& slab, Index n,
-                                      granlayer::Random& random) {
-    return granlayer::lattice_placement(slab, n, random);
-  }
-};
-
-struct Disordered {
-  static constexpr double density = 0.4;
-  template <class S>
-  static granlayer::Matrix3X<S> place(const granlayer::Slab<S>& slab, Index n,
-                                      granlayer::Random& random) {
-    return granlayer::random_placement(slab, n, random);
-  }
-};
-
-// Built once per size and kept, so that repetitions time the same configuration and the slow
-// random insertion is paid once.
-template <class S, class Start>
-const Scene<S>& scene(Index n) {
-  static std::map<Index, Scene<S>> cache;
-  auto found = cache.find(n);
-  if (found == cache.end()) {
-    const auto slab = granlayer::square_slab_for_density<S>(n, Start::density);
-    granlayer::Random random(2009, static_cast<std::uint64_t>(n));
-    found = cache.emplace(n, Scene<S>{slab, Start::place(slab, n, random)}).first;
-  }
-  return found->second;
-}
+using bench::Disordered;
+using bench::Scene;
+using bench::Lattice;
+using bench::scene;
 
 template <class S>
 S psi8_cutoff(const granlayer::Slab<S>& slab) {

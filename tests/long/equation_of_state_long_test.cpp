@@ -19,10 +19,12 @@ struct MeasuredPolicies : HardSpherePolicies {
 };
 }  // namespace
 
-TEST_CASE("bulk equation of state against Carnahan-Starling from 0.1 to 0.45", "[long][pressure]") {
+TEST_CASE("bulk equation of state and collision rate from 0.1 to 0.45", "[long][pressure]") {
   // Carnahan–Starling lies within about 1 % of the exact hard-sphere pressure up to η = 0.45
-  // (it is low by ~1 % at 0.45). Each point: N = 1000, 32 blocks of 50 000 collisions after
-  // melting the lattice; tolerance 4 block-averaged standard errors + 1 %.
+  // (it is low by ~1 % at 0.45). The Enskog collision rate ω = 4 n σ² g(σ) √(π T/m) is exact
+  // given the contact value g(σ); with the Carnahan–Starling g(σ) = (1 − η/2)/(1 − η)³ it
+  // inherits that 1 %. Each point: N = 1000, 32 blocks of 50 000 collisions after melting the
+  // lattice; tolerance 4 block-averaged standard errors + 1 %.
   for (const double eta : {0.1, 0.2, 0.3, 0.4, 0.45}) {
     const PeriodicBox<> box = cubic_box_for_density<double>(1000, eta * 6 / std::numbers::pi);
     Random random(41);
@@ -33,15 +35,23 @@ TEST_CASE("bulk equation of state against Carnahan-Starling from 0.1 to 0.45", "
     engine.run_collisions(500000);
     const double temperature = granular_temperature(engine.velocities()).total;
     BlockAverage z;
+    BlockAverage rate;
     for (int block = 0; block < 32; ++block) {
       engine.start_measurement();
+      const double t0 = engine.time();
       engine.run_collisions(50000);
+      rate.add(50000 / (engine.time() - t0));
       const PressureReading p = engine.observer().reading(engine.time(), box.lengths(), 1.0, false);
       z.add(p.tensor.mean() / (1000 / box.volume() * temperature));
     }
     const double expected = (1 + eta + eta * eta - eta * eta * eta) / std::pow(1 - eta, 3);
     CAPTURE(eta, z.mean(), z.standard_error(), expected);
     CHECK(std::abs(z.mean() - expected) < 4 * z.standard_error() + 0.01 * expected);
+    const double g = (1 - eta / 2) / std::pow(1 - eta, 3);
+    const double enskog =
+        1000 * 0.5 * 4 * (1000 / box.volume()) * g * std::sqrt(std::numbers::pi * temperature);
+    CAPTURE(rate.mean(), rate.standard_error(), enskog);
+    CHECK(std::abs(rate.mean() - enskog) < 4 * rate.standard_error() + 0.01 * enskog);
   }
 }
 

@@ -173,6 +173,10 @@ TEST_CASE("bad engine input is refused naming the parameter", "[event_driven][er
   outside(2, 0) = 0.2;  // below σ/2: inside the bottom plate
   CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, outside, v), ParameterError);
   CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {}, {.tc_duration = -1}), ParameterError);
+  Matrix3X<double> pair(3, 2);
+  pair << 5, 5.9, 5, 5, 0.875, 0.875;  // 0.9 apart: overlapping
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, pair, Matrix3X<double>::Zero(3, 2)), ParameterError);
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {}, {.skin = 0}), ParameterError);
 }
 
 TEST_CASE("cell and list schemes, heap and calendar queues give the same trajectory",

@@ -155,6 +155,13 @@ class EventDrivenEngine {
       neighbors_.insert(k, p);
     }
     if constexpr (requires { neighbors_.finish_insertion(); }) neighbors_.finish_insertion();
+    // Overlapping spheres have no hard-sphere dynamics: refuse them rather than run garbage.
+    const double overlap = max_overlap();
+    if (overlap > 1e-9 * geometry_.diameter) {
+      throw ParameterError("positions", "granlayer: the starting positions overlap by " +
+                                            detail::format_value(overlap) +
+                                            " diameters; allowed: at most 1e-9");
+    }
     for (Index i = 0; i < n; ++i) predict(i);
     start_measurement();
   }
