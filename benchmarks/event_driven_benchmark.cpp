@@ -14,6 +14,7 @@
 #include "granlayer/geometry/density.hpp"
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/velocities.hpp"
+#include "granlayer/observe/collisional_pressure.hpp"
 
 using namespace granlayer;
 
@@ -24,6 +25,10 @@ struct Cells : HardSpherePolicies {
 };
 struct Lists : HardSpherePolicies {
   using neighbors = ShellLists;
+};
+// The pressure observer on: its cost is the difference to Lists on the same state.
+struct ListsMeasured : Lists {
+  using observer = CollisionalPressure;
 };
 
 template <class Policies>
@@ -63,8 +68,15 @@ void BM_EventDriven_DensityLadder(benchmark::State& state) {
   run<Policies>(state, 2048, double(state.range(0)) / 100.0);
 }
 
+template <class Policies>
+void BM_EventDriven_Observer(benchmark::State& state) {
+  run<Policies>(state, 2048, 0.75);
+}
+
 }  // namespace
 
+BENCHMARK_TEMPLATE(BM_EventDriven_Observer, Lists)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_Observer, ListsMeasured)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_SizeLadder, Cells)
     ->ArgsProduct({benchmark::CreateRange(512, 131072, 4), {60, 75}})
     ->Unit(benchmark::kMillisecond);

@@ -7,7 +7,10 @@
 
 #include "granlayer/core/config.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
+#include "granlayer/engine/event_driven.hpp"
 #include "granlayer/forcing/none.hpp"
+#include "granlayer/geometry/slab.hpp"
+#include "granlayer/observe/collisional_pressure.hpp"
 #include "granlayer/store/particle_store.hpp"
 
 using namespace granlayer;
@@ -47,4 +50,21 @@ TEST_CASE("empty policies cost no storage", "[static][sizeof]") {
 TEST_CASE("float stores take half the memory per particle", "[static][sizeof]") {
   STATIC_REQUIRE(2 * HardSphereStore<float>::bytes_per_particle ==
                  HardSphereStore<double>::bytes_per_particle);
+}
+
+namespace {
+struct WithPressure : HardSpherePolicies {
+  using observer = CollisionalPressure;
+};
+}  // namespace
+
+TEST_CASE("an engine without an observer stores nothing for one", "[static][sizeof]") {
+  // NoObserver is empty and held with [[no_unique_address]]: the engine with the pressure
+  // observer is larger by the observer's state (up to alignment padding), the plain one by
+  // nothing.
+  using Plain = EventDrivenEngine<Slab<>>;
+  using Measured = EventDrivenEngine<Slab<>, WithPressure>;
+  STATIC_REQUIRE(std::is_empty_v<NoObserver>);
+  STATIC_REQUIRE(sizeof(Measured) - sizeof(Plain) >= sizeof(CollisionalPressure) - alignof(CollisionalPressure));
+  STATIC_REQUIRE(sizeof(Measured) > sizeof(Plain));
 }
