@@ -35,6 +35,7 @@
 #include "granlayer/engine/event_driven.hpp"
 #include "granlayer/engine/event_queue.hpp"
 #include "granlayer/engine/free_flight.hpp"
+#include "granlayer/engine/neighbor_scheme.hpp"
 #include "granlayer/engine/shell_lists.hpp"
 
 #include "granlayer/init/lattice_placement.hpp"

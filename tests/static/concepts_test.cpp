@@ -6,6 +6,10 @@
 #include "granlayer/collision/concepts.hpp"
 #include "granlayer/collision/hard_sphere.hpp"
 #include "granlayer/dissipation/concepts.hpp"
+#include "granlayer/engine/cell_crossing.hpp"
+#include "granlayer/engine/event_queue.hpp"
+#include "granlayer/engine/neighbor_scheme.hpp"
+#include "granlayer/engine/shell_lists.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 #include "granlayer/forcing/concepts.hpp"
 #include "granlayer/forcing/none.hpp"
@@ -143,4 +147,25 @@ TEST_CASE("forcing and dissipation concepts", "[static][concepts]") {
   STATIC_REQUIRE_FALSE(EventForcing<NoForcing, ContextWithoutKick>);
   STATIC_REQUIRE(DissipationPolicy<InelasticCollisions, MockContext>);
   STATIC_REQUIRE_FALSE(DissipationPolicy<SinkWithoutFlag, MockContext>);
+}
+
+namespace {
+// An event-driven neighbour scheme without exits: not a scheme.
+struct NoExitScheme {
+  static constexpr const char* name = "broken";
+  void setup(const Slab<double>&, Index) {}
+  void insert(Index, const Vec3<double>&) {}
+  template <class F>
+  void for_each_candidate(Index, F&&) const {}
+  void check(Index, const Vec3<double>&, double) const {}
+};
+}  // namespace
+
+TEST_CASE("event-driven neighbour scheme and queue concepts", "[static][concepts]") {
+  STATIC_REQUIRE(EventNeighborScheme<CellCrossing>);
+  STATIC_REQUIRE(EventNeighborScheme<ShellLists>);
+  STATIC_REQUIRE_FALSE(EventNeighborScheme<NoExitScheme>);
+  STATIC_REQUIRE(ParticleEventQueue<IndexedHeap<4>>);
+  STATIC_REQUIRE(ParticleEventQueue<CalendarQueue>);
+  STATIC_REQUIRE_FALSE(ParticleEventQueue<CellGrid<double>>);
 }

@@ -39,6 +39,7 @@
 #include "granlayer/engine/cell_crossing.hpp"
 #include "granlayer/engine/event_queue.hpp"
 #include "granlayer/engine/free_flight.hpp"
+#include "granlayer/engine/neighbor_scheme.hpp"
 #include "granlayer/engine/shell_lists.hpp"
 #include "granlayer/forcing/none.hpp"
 #include "granlayer/geometry/concepts.hpp"
@@ -100,6 +101,7 @@ class EventDrivenEngine {
   using Observer = typename Policies::observer;
   using Queue = typename Policies::queue;
   static_assert(ParticleEventQueue<Queue>);
+  static_assert(EventNeighborScheme<Neighbors>);
 
   /// Starts from `positions` and `velocities` (3 × N each; positions must not overlap) at time 0.
   /// Throws ParameterError for invalid parameters, sizes or a box under three diameters.
