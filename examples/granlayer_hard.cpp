@@ -49,7 +49,7 @@ struct Scene {
   std::uint64_t seed = 1;
   std::string geometry = "slab";
   std::string neighbors = "list";
-  double skin = 0.1;
+  double skin = 0.2;
   double tc = -1;         // default: 0 if elastic, 1e-5 otherwise
   bool json = false;
 };

@@ -57,7 +57,7 @@ struct EventDrivenOptions {
   /// Events between clock rebases, >= 1.
   std::int64_t rebase_interval = std::int64_t(1) << 22;
   /// Skin of the shell neighbour lists, in diameters (ShellLists only; see ShellListOptions).
-  double skin = 0.1;
+  double skin = 0.2;
 };
 
 /// The policies of an event-driven scene. Derive and override only what differs:
