@@ -193,26 +193,27 @@ class ShellLists {
       for (int dy = low[1]; dy <= high[1]; ++dy) {
         for (int dx = low[0]; dx <= high[0]; ++dx) {
           const std::array<int, 3> offset{dx, dy, dz};
+          // Centres lie inside their cells, so a neighbour cell reached across a periodic face
+          // holds images one period away: the shift follows from the offset alone.
           std::array<int, 3> to{};
+          std::array<int, 3> periods{0, 0, 0};
           for (int a = 0; a < 3; ++a) {
             const int n = counts_[std::size_t(a)];
-            to[std::size_t(a)] = counts_[std::size_t(a)] >= 3
-                                     ? (at[std::size_t(a)] + offset[std::size_t(a)] + n) % n
-                                     : offset[std::size_t(a)];
+            if (n < 3) {
+              to[std::size_t(a)] = offset[std::size_t(a)];
+              continue;
+            }
+            const int raw = at[std::size_t(a)] + offset[std::size_t(a)];
+            periods[std::size_t(a)] = raw < 0 ? -1 : raw >= n ? 1 : 0;
+            to[std::size_t(a)] = raw - periods[std::size_t(a)] * n;
           }
+          const std::uint8_t code = shift_code(periods);
+          const Vec3<double> image_of_i = ci - shifts_[code];
           for (std::int32_t j = members_.first(members_.flat(to)); j >= 0; j = members_.next(j)) {
             if (j == i) continue;
-            Vec3<double> d = ci - centre_[std::size_t(j)];
-            // Centres lie in the box, so the nearest image is at most one period away.
-            std::array<int, 3> periods{0, 0, 0};
-            for (int a = 0; a < 3; ++a) {
-              if (!periodic_[std::size_t(a)]) continue;
-              if (d[a] > lengths_[a] / 2) periods[std::size_t(a)] = 1;
-              if (d[a] < -lengths_[a] / 2) periods[std::size_t(a)] = -1;
-              d[a] -= periods[std::size_t(a)] * lengths_[a];
-            }
+            Vec3<double> d = image_of_i - centre_[std::size_t(j)];
             if (planar_) d.z() = 0;
-            if (d.squaredNorm() < range_ * range_) f(j, shift_code(periods));
+            if (d.squaredNorm() < range_ * range_) f(j, code);
           }
         }
       }
