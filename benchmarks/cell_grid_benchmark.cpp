@@ -19,8 +19,6 @@
 
 #include "granlayer/geometry/density.hpp"
 #include "granlayer/geometry/slab.hpp"
-#include "granlayer/init/lattice_placement.hpp"
-#include "granlayer/init/random_placement.hpp"
 #include "granlayer/neighbor/brute_force.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
 #include "granlayer/neighbor/pairs_within.hpp"
@@ -31,8 +29,8 @@ namespace {
 using granlayer::Index;
 
 using bench::Disordered;
-using bench::Scene;
 using bench::Lattice;
+using bench::Scene;
 using bench::scene;
 
 // Contact range: the cell size and the cutoff of the collision search.

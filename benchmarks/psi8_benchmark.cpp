@@ -18,8 +18,6 @@
 
 #include "granlayer/geometry/density.hpp"
 #include "granlayer/geometry/slab.hpp"
-#include "granlayer/init/lattice_placement.hpp"
-#include "granlayer/init/random_placement.hpp"
 #include "granlayer/observe/psi8.hpp"
 #include "scenes.hpp"
 
@@ -28,8 +26,8 @@ namespace {
 using granlayer::Index;
 
 using bench::Disordered;
-using bench::Scene;
 using bench::Lattice;
+using bench::Scene;
 using bench::scene;
 
 template <class S>

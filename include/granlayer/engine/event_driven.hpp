@@ -137,9 +137,11 @@ class EventDrivenEngine {
     spheres_.assign(std::size_t(n), Sphere{});
     last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
     events_.assign(std::size_t(n), Event{});
+    Matrix3X<double> start(3, n);
     for (Index i = 0; i < n; ++i) {
-      const Vec3<double> p = geometry_.wrap(positions.col(i).eval());
-      if (!geometry_.contains_center(p) || !p.allFinite() || !velocities.col(i).allFinite()) {
+      start.col(i) = geometry_.wrap(positions.col(i).eval());
+      if (!geometry_.contains_center(start.col(i)) || !start.col(i).allFinite() ||
+          !velocities.col(i).allFinite()) {
         throw ParameterError("positions", "granlayer: sphere " + std::to_string(i) +
                                               " starts outside the box or with a non-finite "
                                               "position or velocity");
@@ -148,13 +150,12 @@ class EventDrivenEngine {
     // Spheres are stored in Z order of their starting positions, so that spheres close in
     // space are close in memory and a prediction's neighbours share cache lines. Outputs are
     // returned in the caller's order.
-    user_of_slot_ = spatial_order(positions);
+    user_of_slot_ = spatial_order(start);
     for (Index k = 0; k < n; ++k) {
       const Index i = user_of_slot_[std::size_t(k)];
-      const Vec3<double> p = geometry_.wrap(positions.col(i).eval());
-      sphere(k).r = p;
+      sphere(k).r = start.col(i);
       sphere(k).v = velocities.col(i);
-      neighbors_.insert(k, p);
+      neighbors_.insert(k, sphere(k).r);
     }
     if constexpr (requires { neighbors_.finish_insertion(); }) neighbors_.finish_insertion();
     // Overlapping spheres have no hard-sphere dynamics: refuse them rather than run garbage.
@@ -340,7 +341,8 @@ class EventDrivenEngine {
     throw RuntimeError("granlayer: event-driven engine invariant violated: " + what);
   }
 
-  // Sphere indices in Z (Morton) order of their positions on a grid of one diameter.
+  // Sphere indices in Z (Morton) order of their positions (inside the box) on a grid of one
+  // diameter.
   [[nodiscard]] std::vector<Index> spatial_order(const Matrix3X<double>& positions) const {
     auto spread = [](std::uint64_t x) {  // 21 bits → every third bit
       x &= 0x1fffff;
@@ -354,7 +356,7 @@ class EventDrivenEngine {
     const Index n = positions.cols();
     std::vector<std::uint64_t> key(static_cast<std::size_t>(n));
     for (Index i = 0; i < n; ++i) {
-      const Vec3<double> p = geometry_.wrap(positions.col(i).eval()) / geometry_.diameter;
+      const Vec3<double> p = positions.col(i) / geometry_.diameter;
       key[std::size_t(i)] = spread(std::uint64_t(p.x())) | spread(std::uint64_t(p.y())) << 1 |
                             spread(std::uint64_t(p.z())) << 2;
     }

@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "granlayer/core/types.hpp"
 #include "granlayer/engine/detail/cell_membership.hpp"
 #include "granlayer/engine/free_flight.hpp"
+#include "granlayer/geometry/close_packing.hpp"
 #include "granlayer/geometry/concepts.hpp"
 #include "granlayer/geometry/periodic_axis.hpp"
 
@@ -69,13 +71,16 @@ class ShellLists {
     }
     members_.reset(counts_, n);
     // The most list partners a sphere can have: spheres whose centres lie within range_ of a
-    // point, at close packing (areal 2.31 σ⁻² in projection for gaps below 3σ, scaled by the
-    // number of layers the gap holds; 1.42 σ⁻³ in bulk), with a margin.
-    const double area_or_volume =
-        planar_ ? 3.14159 * range_ * range_ : 4.18879 * range_ * range_ * range_;
+    // point, at the geometry's close packing (areal density in the slab, volume density in
+    // bulk), plus a margin for the edge of so small a region.
+    const double sigma_units = planar_ ? diameter_ * diameter_ : diameter_ * diameter_ * diameter_;
     const double most_dense =
-        planar_ ? 1.16 * std::ceil(double(lengths_[2]) / diameter_) : 1.42;
-    capacity_ = static_cast<int>(std::ceil(area_or_volume * most_dense / std::pow(diameter_, planar_ ? 2 : 3))) + 8;
+        planar_ ? slab_close_packing(double(lengths_[2]) / diameter_).density *
+                      (double(lengths_[2]) / diameter_)
+                : bulk_close_packing_density;
+    const double area_or_volume = planar_ ? std::numbers::pi * range_ * range_
+                                          : 4.0 / 3.0 * std::numbers::pi * range_ * range_ * range_;
+    capacity_ = static_cast<int>(std::ceil(area_or_volume * most_dense / sigma_units)) + 8;
     entries_.assign(std::size_t(n) * std::size_t(capacity_), Entry{});
     for (int code = 0; code < 27; ++code) {
       const std::array<int, 3> periods{code % 3 - 1, (code / 3) % 3 - 1, code / 9 - 1};
