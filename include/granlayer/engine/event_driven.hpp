@@ -37,6 +37,7 @@
 #include "granlayer/core/types.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 #include "granlayer/engine/cell_crossing.hpp"
+#include "granlayer/engine/contact_batch.hpp"
 #include "granlayer/engine/event_queue.hpp"
 #include "granlayer/engine/free_flight.hpp"
 #include "granlayer/engine/neighbor_scheme.hpp"
@@ -409,16 +410,19 @@ class EventDrivenEngine {
 
     const double contact = geometry_.diameter;
     const std::int32_t excluded = sphere(i).last_partner;
+    std::int32_t partner = -1;
+    ContactBatch& batch = batch_;
     neighbors_.for_each_candidate(i, [&](std::int32_t j, const Vec3<double>& shift) {
       const Sphere& other = spheres_[std::size_t(j)];
-      if (j == excluded && other.last_partner == std::int32_t(i)) return;
       const Vec3<double> rj = other.r + other.v * (clock_ - other.time) + shift;
-      const double t = free_flight::pair_collision_time(ri - rj, vi - other.v, contact, best);
-      if (t < best) {
-        best = t;
-        event = {EventKind::collision, j, other.counter};
-      }
+      // The last partner, if it has not changed course either, is entered at rest relative to
+      // i: such a pair never collides (see the file comment).
+      const bool skip = j == excluded && other.last_partner == std::int32_t(i);
+      batch.add(j, ri - rj, skip ? Vec3<double>::Zero().eval() : (vi - other.v).eval());
+      if (batch.full()) batch.take_earliest(contact, best, partner);
     });
+    batch.take_earliest(contact, best, partner);
+    if (partner >= 0) event = {EventKind::collision, partner, sphere(partner).counter};
     events_[std::size_t(i)] = event;
     if (event.kind == EventKind::none) {
       queue_.cancel(i);
@@ -552,6 +556,7 @@ class EventDrivenEngine {
   std::vector<Event> events_;
 
   Neighbors neighbors_;
+  ContactBatch batch_;  // scratch of predict()
 
   double clock_ = 0;   // time since the last rebase
   double offset_ = 0;  // time of the last rebase
