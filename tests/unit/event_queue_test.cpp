@@ -459,3 +459,49 @@ TEMPLATE_TEST_CASE("event queue: the cases a bucketed queue can get wrong",
     CHECK(clock < 1e9 + 1.0);
   }
 }
+
+TEST_CASE("the heap's following-event hint is the second-earliest event", "[event_queue]") {
+  // The hint feeds prefetching only, but for the heap it is exact: check it against a sort.
+  const Index n = 300;
+  IndexedHeap<4> queue(n);
+  Random random(31);
+  std::vector<double> times(std::size_t(n), inf);
+  CHECK(queue.likely_following() == no_particle);
+  for (int step = 0; step < 5000; ++step) {
+    const Index p = Index(random.below(std::uint64_t(n)));
+    const double t = random.below(10) == 0 ? inf : double(random.below(1000));
+    queue.schedule(p, t);
+    times[std::size_t(p)] = t;
+    std::vector<std::pair<double, Index>> order;
+    for (Index i = 0; i < n; ++i) {
+      if (times[std::size_t(i)] < inf) order.emplace_back(times[std::size_t(i)], i);
+    }
+    std::sort(order.begin(), order.end());
+    const Index expected = order.size() < 2 ? no_particle : order[1].second;
+    if (queue.likely_following() != expected) FAIL("step " << step);
+  }
+}
+
+TEST_CASE("the calendar queue's following-event hint names a scheduled particle",
+          "[event_queue]") {
+  // Only a hint: it must name a scheduled particle other than next(), or none, and in the
+  // engine's hold pattern usually the true second (the rate is what makes prefetching pay).
+  const Index n = 2000;
+  CalendarQueue queue(n);
+  Random random(37);
+  CHECK(queue.likely_following() == no_particle);
+  double clock = 0;
+  for (Index i = 0; i < n; ++i) queue.schedule(i, random.uniform());
+  int right = 0;
+  const int steps = 20000;
+  for (int step = 0; step < steps; ++step) {
+    const ScheduledEvent e = queue.next();
+    const Index hint = queue.likely_following();
+    REQUIRE(hint != e.particle);
+    if (hint != no_particle) REQUIRE(queue.time_of(hint) < inf);
+    clock = e.time;
+    queue.schedule(e.particle, clock - std::log(random.uniform()));
+    if (queue.next().particle == hint) ++right;
+  }
+  CHECK(right > steps / 2);
+}

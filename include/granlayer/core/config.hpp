@@ -13,3 +13,17 @@
 #define GRANLAYER_VERSION_MAJOR 0
 #define GRANLAYER_VERSION_MINOR 1
 #define GRANLAYER_VERSION_PATCH 0
+
+namespace granlayer::detail {
+
+/// Asks for the cache line holding `address` ahead of its use; a no-op where the compiler
+/// offers no prefetch. Only a hint: a wrong address costs a wasted fetch, never a fault.
+inline void prefetch(const void* address) noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(address);
+#else
+  (void)address;
+#endif
+}
+
+}  // namespace granlayer::detail

@@ -131,6 +131,17 @@ class CalendarQueue {
   /// it refills it), so this is a read of its top.
   [[nodiscard]] ScheduledEvent next() const noexcept { return current_.next(); }
 
+  /// The particle of an event soon after next() (no_particle if none is at hand): the second
+  /// of the current set, or the first of the next bucket. A hint for prefetching, O(1).
+  [[nodiscard]] Index likely_following() const noexcept {
+    const Index second = current_.likely_following();
+    if (second != no_particle) return second;
+    const std::int32_t bucket = current_bucket_ + 1;
+    if (bucket >= bucket_count_) return no_particle;
+    const std::int32_t head = bucket_head_[static_cast<std::size_t>(bucket)];
+    return head == end_of_list ? no_particle : Index{head};
+  }
+
   /// Particle `particle`'s event time, +∞ if none.
   [[nodiscard]] double time_of(Index particle) const noexcept {
     assert(particle >= 0 && particle < particle_count());

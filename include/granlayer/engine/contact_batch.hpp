@@ -91,7 +91,7 @@ class ContactBatch {
  private:
   using Column = std::array<double, capacity>;
   int size_ = 0;
-  alignas(64) Column rx_{}, ry_{}, rz_{}, vx_{}, vy_{}, vz_{}, time_{};
+  Column rx_{}, ry_{}, rz_{}, vx_{}, vy_{}, vz_{}, time_{};
   std::array<std::int32_t, capacity> who_{};
 };
 

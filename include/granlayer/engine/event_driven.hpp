@@ -136,6 +136,7 @@ class EventDrivenEngine {
       neighbors_.setup(geometry_, n);
     }
     spheres_.assign(std::size_t(n), Sphere{});
+    large_ = is_large(n);
     last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
     events_.assign(std::size_t(n), Event{});
     Matrix3X<double> start(3, n);
@@ -206,6 +207,7 @@ class EventDrivenEngine {
     if (next.particle == no_particle) return false;
     clock_ = next.time;
     const Index i = next.particle;
+    if constexpr (requires { queue_.likely_following(); }) prefetch_state_of(queue_.likely_following());
     const Event event = events_[std::size_t(i)];
     switch (event.kind) {
       case EventKind::collision: {
@@ -229,6 +231,7 @@ class EventDrivenEngine {
         break;
     }
     if (++events_since_rebase_ >= options_.rebase_interval) rebase_clock();
+    if (large_) prefetch_neighbours_of(queue_.next().particle);
 #ifndef NDEBUG
     // Debug builds check the whole state now and then: O(N) every 16 N events keeps the cost
     // per event bounded while catching a broken invariant soon after it breaks.
@@ -381,6 +384,26 @@ class EventDrivenEngine {
     s.time = clock_;
   }
 
+  // In a large system the next event's sphere is anywhere in memory, its state and its
+  // neighbours' cold. Two hints hide part of that: at the start of an event, the sphere whose
+  // event probably follows (its state and list, fetched while this event is carried out); at
+  // the end, the neighbours of the sphere whose event is next, all requested at once rather
+  // than one by one as its prediction reaches them (docs/performance.md, size ladder).
+  void prefetch_state_of(Index i) const {
+    if (i == no_particle) return;
+    detail::prefetch(&spheres_[std::size_t(i)]);
+    detail::prefetch(&events_[std::size_t(i)]);
+    if constexpr (requires { neighbors_.prefetch(i); }) neighbors_.prefetch(i);
+  }
+  // In a small system everything stays in cache and the extra pass would be pure cost.
+  [[nodiscard]] static bool is_large(Index n) { return n * Index(sizeof(Sphere)) > (Index(1) << 19); }
+  void prefetch_neighbours_of(Index i) const {
+    if (i == no_particle) return;
+    neighbors_.for_each_candidate(i, [this](std::int32_t j, const Vec3<double>&) {
+      detail::prefetch(&spheres_[std::size_t(j)]);
+    });
+  }
+
   // Finds sphere i's earliest event from now and schedules it. i must be at the current time.
   void predict(Index i) {
     bring_to_now(i);
@@ -432,6 +455,8 @@ class EventDrivenEngine {
   }
 
   void collide(Index i, Index j) {
+    // j's list is needed once i's prediction is done: ask for it now.
+    if constexpr (requires { neighbors_.prefetch(j); }) neighbors_.prefetch(j);
     bring_to_now(i);
     bring_to_now(j);
     // The image of j next to i: the pair is in contact and the box is at least three
@@ -560,6 +585,7 @@ class EventDrivenEngine {
 
   double clock_ = 0;   // time since the last rebase
   double offset_ = 0;  // time of the last rebase
+  bool large_ = false;  // is_large(size()): worth prefetching neighbours
   std::int64_t events_since_rebase_ = 0;
   std::int64_t events_since_check_ = 0;  // debug builds only
   EventCounts counts_;

@@ -81,6 +81,19 @@ class IndexedHeap {
     return ScheduledEvent{heap_.front().particle, heap_.front().time};
   }
 
+  /// The particle of the second-earliest event (no_particle if fewer than two): a hint of what
+  /// comes after next(), for prefetching, O(Arity).
+  [[nodiscard]] Index likely_following() const noexcept {
+    const auto count = static_cast<std::int32_t>(heap_.size());
+    if (count < 2) return no_particle;
+    const std::int32_t end = 1 + Arity < count ? 1 + Arity : count;
+    std::int32_t best = 1;
+    for (std::int32_t child = 2; child < end; ++child) {
+      if (earlier(entry_at(child), entry_at(best))) best = child;
+    }
+    return entry_at(best).particle;
+  }
+
   /// Particle `particle`'s event time, +∞ if none.
   [[nodiscard]] double time_of(Index particle) const noexcept {
     assert(particle >= 0 && particle < particle_count());

@@ -15,12 +15,14 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "granlayer/core/config.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/engine/detail/cell_membership.hpp"
@@ -81,25 +83,25 @@ class ShellLists {
     const double area_or_volume = planar_ ? std::numbers::pi * range_ * range_
                                           : 4.0 / 3.0 * std::numbers::pi * range_ * range_ * range_;
     capacity_ = static_cast<int>(std::ceil(area_or_volume * most_dense / sigma_units)) + 8;
-    entries_.assign(std::size_t(n) * std::size_t(capacity_), Entry{});
+    stride_ = std::size_t(head_words) + std::size_t(capacity_);
+    words_.assign(std::size_t(n) * stride_, 0);
     for (int code = 0; code < 27; ++code) {
       const std::array<int, 3> periods{code % 3 - 1, (code / 3) % 3 - 1, code / 9 - 1};
       for (int a = 0; a < 3; ++a) shifts_[std::size_t(code)][a] = periods[std::size_t(a)] * lengths_[a];
     }
-    length_.assign(std::size_t(n), 0);
-    centre_.assign(std::size_t(n), Vec3<double>::Zero());
+    size_ = n;
   }
 
   /// Puts sphere `i` at `r` into the structure without building lists (`finish_insertion` builds
   /// them all once every sphere is in).
   void insert(Index i, const Vec3<double>& r) {
-    centre_[std::size_t(i)] = r;
+    set_centre(i, r);
     members_.link(i, cell_index_of(r));
   }
 
   /// Builds every list from the centres given by `insert`.
   void finish_insertion() {
-    for (Index i = 0; i < Index(length_.size()); ++i) {
+    for (Index i = 0; i < size_; ++i) {
       for_each_centre_near(i, [&](std::int32_t j, std::uint8_t shift) {
         if (j > i) add_pair(i, j, shift);
       });
@@ -109,16 +111,25 @@ class ShellLists {
   /// Calls `f(j, shift)` for every sphere in i's list; r_j + shift is the image of j near i.
   template <class F>
   void for_each_candidate(Index i, F&& f) const {
-    const Entry* list = entries_.data() + std::size_t(i) * std::size_t(capacity_);
-    const int count = length_[std::size_t(i)];
-    for (int k = 0; k < count; ++k) f(list[k].partner, shifts_[list[k].shift]);
+    const std::uint64_t* block = block_of(i);
+    const auto count = static_cast<int>(block[length_word]);
+    const std::uint64_t* list = block + head_words;
+    for (int k = 0; k < count; ++k) f(partner_of(list[k]), shifts_[shift_of(list[k])]);
+  }
+
+  /// Asks for sphere `i`'s list and centre ahead of a prediction (a cache hint only).
+  void prefetch(Index i) const {
+    // The head and the first twelve entries: past the mean list length at ρ = 0.75.
+    const std::uint64_t* block = block_of(i);
+    detail::prefetch(block);
+    detail::prefetch(block + 8);
   }
 
   /// Time from now until sphere `i` (at `r`, moving at `v`) is the skin away from its centre.
   [[nodiscard]] double exit_time(Index i, const Vec3<double>& r, const Vec3<double>& v,
                                  int& code) const {
     code = 0;
-    Vec3<double> d = r - centre_[std::size_t(i)];
+    Vec3<double> d = r - centre_of(i);
     Vec3<double> w = v;
     if (planar_) {
       d.z() = 0;
@@ -139,14 +150,15 @@ class ShellLists {
   template <class PositionOf>
   Vec3<double> exit(Index i, int, const Vec3<double>& r, PositionOf&&) {
     // Drop i from its old partners' lists.
-    const Entry* list = entries_.data() + std::size_t(i) * std::size_t(capacity_);
-    for (int k = 0; k < length_[std::size_t(i)]; ++k) remove_entry(list[k].partner, std::int32_t(i));
-    length_[std::size_t(i)] = 0;
+    std::uint64_t* block = block_of(i);
+    const std::uint64_t* list = block + head_words;
+    for (int k = 0; k < int(block[length_word]); ++k) remove_entry(partner_of(list[k]), std::int32_t(i));
+    block[length_word] = 0;
     Vec3<double> folded = r;
     for (int a = 0; a < 3; ++a) {
       if (periodic_[std::size_t(a)]) folded[a] = detail::fold_into_box(r[a], lengths_[a]);
     }
-    centre_[std::size_t(i)] = folded;
+    set_centre(i, folded);
     members_.move(i, cell_index_of(folded));
     for_each_centre_near(i, [&](std::int32_t j, std::uint8_t shift) { add_pair(i, j, shift); });
     return folded - r;
@@ -154,7 +166,7 @@ class ShellLists {
 
   /// Throws RuntimeError if sphere `i` at `r` is further than the skin from its centre.
   void check(Index i, const Vec3<double>& r, double tolerance) const {
-    Vec3<double> d = r - centre_[std::size_t(i)];
+    Vec3<double> d = r - centre_of(i);
     if (planar_) d.z() = 0;
     if (d.norm() > skin_ + tolerance) {
       throw RuntimeError("granlayer: sphere " + std::to_string(i) + " left its neighbour shell");
@@ -164,17 +176,36 @@ class ShellLists {
   /// Mean list length (a cost indicator for benchmarks and docs).
   [[nodiscard]] double mean_list_length() const {
     double sum = 0;
-    for (const int l : length_) sum += l;
-    return length_.empty() ? 0 : sum / double(length_.size());
+    for (Index i = 0; i < size_; ++i) sum += double(block_of(i)[length_word]);
+    return size_ == 0 ? 0 : sum / double(size_);
   }
 
  private:
-  // 8 bytes: the shift is one of the 27 combinations of −1, 0, +1 periods per axis, kept as an
-  // index into shifts_, so a list stays within a few cache lines.
-  struct Entry {
-    std::int32_t partner = -1;
-    std::uint8_t shift = 13;  // the zero shift
-  };
+  // Each sphere owns one block of 64-bit words: a head (its centre and list length), then its
+  // list, so that a prediction finds all it needs of its own in one or two cache lines. An
+  // entry is one word: the partner in the low half, in the high half the code of its periodic
+  // shift, one of the 27 combinations of −1, 0, +1 periods per axis (an index into shifts_).
+  static constexpr int head_words = 4;   // centre x, y, z (as bits), length
+  static constexpr int length_word = 3;
+  static std::uint64_t entry(std::int32_t partner, std::uint8_t shift) {
+    return std::uint64_t(std::uint32_t(partner)) | std::uint64_t(shift) << 32;
+  }
+  static std::int32_t partner_of(std::uint64_t word) { return std::int32_t(std::uint32_t(word)); }
+  static std::uint8_t shift_of(std::uint64_t word) { return std::uint8_t(word >> 32); }
+
+  [[nodiscard]] std::uint64_t* block_of(Index i) { return words_.data() + std::size_t(i) * stride_; }
+  [[nodiscard]] const std::uint64_t* block_of(Index i) const {
+    return words_.data() + std::size_t(i) * stride_;
+  }
+  [[nodiscard]] Vec3<double> centre_of(Index i) const {
+    const std::uint64_t* block = block_of(i);
+    return {std::bit_cast<double>(block[0]), std::bit_cast<double>(block[1]),
+            std::bit_cast<double>(block[2])};
+  }
+  void set_centre(Index i, const Vec3<double>& c) {
+    std::uint64_t* block = block_of(i);
+    for (int a = 0; a < 3; ++a) block[a] = std::bit_cast<std::uint64_t>(c[a]);
+  }
 
   // Code of the shift (sx, sy, sz) ∈ {−1, 0, 1}³ periods, and its opposite.
   static std::uint8_t shift_code(const std::array<int, 3>& periods) {
@@ -186,7 +217,7 @@ class ShellLists {
   // the slab), with the shift of j's nearest image.
   template <class F>
   void for_each_centre_near(Index i, F&& f) const {
-    const Vec3<double>& ci = centre_[std::size_t(i)];
+    const Vec3<double> ci = centre_of(i);
     const std::array<int, 3> at = members_.coordinates(members_.cell_of(i));
     std::array<int, 3> low{}, high{};
     for (int a = 0; a < 3; ++a) {
@@ -216,7 +247,7 @@ class ShellLists {
           const Vec3<double> image_of_i = ci - shifts_[code];
           for (std::int32_t j = members_.first(members_.flat(to)); j >= 0; j = members_.next(j)) {
             if (j == i) continue;
-            Vec3<double> d = image_of_i - centre_[std::size_t(j)];
+            Vec3<double> d = image_of_i - centre_of(j);
             if (planar_) d.z() = 0;
             if (d.squaredNorm() < range_ * range_) f(j, code);
           }
@@ -226,22 +257,24 @@ class ShellLists {
   }
 
   void add_pair(Index i, std::int32_t j, std::uint8_t shift) {
-    append(i, {j, shift});
-    append(j, {std::int32_t(i), opposite(shift)});
+    append(i, entry(j, shift));
+    append(j, entry(std::int32_t(i), opposite(shift)));
   }
-  void append(Index i, const Entry& entry) {
-    int& count = length_[std::size_t(i)];
-    if (count == capacity_) {
+  void append(Index i, std::uint64_t word) {
+    std::uint64_t* block = block_of(i);
+    std::uint64_t& count = block[length_word];
+    if (count == std::uint64_t(capacity_)) {
       throw RuntimeError("granlayer: a neighbour list overflowed (" + std::to_string(capacity_) +
                          " entries): spheres overlap or the skin is too large");
     }
-    entries_[std::size_t(i) * std::size_t(capacity_) + std::size_t(count++)] = entry;
+    block[head_words + count++] = word;
   }
   void remove_entry(std::int32_t owner, std::int32_t partner) {
-    Entry* list = entries_.data() + std::size_t(owner) * std::size_t(capacity_);
-    int& count = length_[std::size_t(owner)];
-    for (int k = 0; k < count; ++k) {
-      if (list[k].partner == partner) {
+    std::uint64_t* block = block_of(owner);
+    std::uint64_t* list = block + head_words;
+    std::uint64_t& count = block[length_word];
+    for (std::uint64_t k = 0; k < count; ++k) {
+      if (partner_of(list[k]) == partner) {
         list[k] = list[--count];
         return;
       }
@@ -265,10 +298,10 @@ class ShellLists {
   std::array<int, 3> counts_{};
   Vec3<double> cell_length_ = Vec3<double>::Ones();
   int capacity_ = 0;
-  std::vector<Entry> entries_;  // capacity_ slots per sphere
+  Index size_ = 0;
+  std::size_t stride_ = head_words;
+  std::vector<std::uint64_t> words_;  // one block of stride_ words per sphere
   std::array<Vec3<double>, 27> shifts_{};
-  std::vector<int> length_;
-  std::vector<Vec3<double>> centre_;
   detail::CellMembership members_;
 };
 
