@@ -83,6 +83,10 @@ BENCHMARK_TEMPLATE(BM_EventDriven_SizeLadder, Cells)
 BENCHMARK_TEMPLATE(BM_EventDriven_SizeLadder, Lists)
     ->ArgsProduct({benchmark::CreateRange(512, 131072, 4), {60, 75}})
     ->Unit(benchmark::kMillisecond);
+// Up to a million spheres, where memory latency decides (docs/performance.md).
+BENCHMARK_TEMPLATE(BM_EventDriven_SizeLadder, Lists)
+    ->ArgsProduct({{262144, 1048576}, {75}})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_DensityLadder, Cells)
     ->DenseRange(30, 85, 5)
     ->Unit(benchmark::kMillisecond);

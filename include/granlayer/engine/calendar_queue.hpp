@@ -54,6 +54,7 @@
 #include <limits>
 #include <vector>
 
+#include "granlayer/core/config.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/engine/indexed_heap.hpp"
 #include "granlayer/engine/queue_concepts.hpp"
@@ -279,6 +280,12 @@ class CalendarQueue {
         n.where = in_current;
         current_.schedule(id, n.time);
         id = following;
+      }
+      // The next refill walks the next buckets' lists, one dependent load per event: in a
+      // large queue each is a cache miss, so ask for their first nodes now.
+      for (std::int32_t ahead = bucket + 1; ahead < bucket_count_ && ahead <= bucket + 2; ++ahead) {
+        const std::int32_t first = bucket_head_[static_cast<std::size_t>(ahead)];
+        if (first != end_of_list) detail::prefetch(&node(first));
       }
       return;
     }
