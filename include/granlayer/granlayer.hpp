@@ -26,9 +26,12 @@
 #include "granlayer/collision/hard_sphere.hpp"
 
 #include "granlayer/forcing/concepts.hpp"
+#include "granlayer/forcing/hot_wall.hpp"
 #include "granlayer/forcing/none.hpp"
+#include "granlayer/forcing/random_kicks.hpp"
 
 #include "granlayer/dissipation/concepts.hpp"
+#include "granlayer/dissipation/global_sink.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 
 #include "granlayer/engine/cell_crossing.hpp"

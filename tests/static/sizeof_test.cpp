@@ -6,9 +6,11 @@
 #include <type_traits>
 
 #include "granlayer/core/config.hpp"
+#include "granlayer/dissipation/global_sink.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 #include "granlayer/engine/event_driven.hpp"
 #include "granlayer/forcing/none.hpp"
+#include "granlayer/forcing/random_kicks.hpp"
 #include "granlayer/geometry/slab.hpp"
 #include "granlayer/observe/collisional_pressure.hpp"
 #include "granlayer/store/particle_store.hpp"
@@ -67,4 +69,29 @@ TEST_CASE("an engine without an observer stores nothing for one", "[static][size
   STATIC_REQUIRE(std::is_empty_v<NoObserver>);
   STATIC_REQUIRE(sizeof(Measured) - sizeof(Plain) >= sizeof(CollisionalPressure) - alignof(CollisionalPressure));
   STATIC_REQUIRE(sizeof(Measured) > sizeof(Plain));
+}
+
+namespace {
+struct Kicked : HardSpherePolicies {
+  using forcing = GlobalKick;
+};
+struct KickedWithSink : Kicked {
+  using dissipation = GlobalSink;
+};
+}  // namespace
+
+TEST_CASE("only a scene that drives or rescales stores energy accounts or a velocity scale",
+          "[static][sizeof]") {
+  using Plain = EventDrivenEngine<Slab<>>;
+  using Driven = EventDrivenEngine<Slab<>, Kicked>;
+  using Sunk = EventDrivenEngine<Slab<>, KickedWithSink>;
+  STATIC_REQUIRE(!Plain::keeps_energy_accounts);
+  STATIC_REQUIRE(!Plain::has_velocity_scale);
+  STATIC_REQUIRE(Driven::keeps_energy_accounts);
+  STATIC_REQUIRE(!Driven::has_velocity_scale);
+  STATIC_REQUIRE(Sunk::has_velocity_scale);
+  // The forcing's state plus the accounts (three doubles); the scale adds four doubles and a
+  // count on top.
+  STATIC_REQUIRE(sizeof(Driven) >= sizeof(Plain) + sizeof(GlobalKick) + 3 * sizeof(double) - alignof(Driven));
+  STATIC_REQUIRE(sizeof(Sunk) >= sizeof(Driven) + 4 * sizeof(double));
 }

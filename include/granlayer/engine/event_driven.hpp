@@ -35,6 +35,7 @@
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
+#include "granlayer/dissipation/concepts.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 #include "granlayer/engine/cell_crossing.hpp"
 #include "granlayer/engine/contact_batch.hpp"
@@ -103,6 +104,11 @@ class EventDrivenEngine {
   using Queue = typename Policies::queue;
   static_assert(ParticleEventQueue<Queue>);
   static_assert(EventNeighborScheme<Neighbors>);
+  /// A dissipation policy that rescales every velocity at once (GlobalSink) gets a global
+  /// velocity scale; other scenes store and compute nothing for it.
+  static constexpr bool has_velocity_scale = dissipation_rescales_velocities<Dissipation>;
+  /// Energy injected and dissipated are kept when the scene has a forcing.
+  static constexpr bool keeps_energy_accounts = !std::is_same_v<Forcing, NoForcing>;
 
   /// Starts from `positions` and `velocities` (3 × N each; positions must not overlap) at time 0.
   /// Throws ParameterError for invalid parameters, sizes or a box under three diameters.
@@ -168,6 +174,15 @@ class EventDrivenEngine {
                                             " diameters; allowed: at most 1e-9");
     }
     for (Index i = 0; i < n; ++i) predict(i);
+    if constexpr (has_velocity_scale) scale_.squares = squared_speed_sum();
+    if constexpr (requires(View view) { forcing_.begin(view); }) {
+      View view(*this);
+      forcing_.begin(view);
+    }
+    if constexpr (requires(View view) { dissipation_.begin(view); }) {
+      View view(*this);
+      dissipation_.begin(view);
+    }
     start_measurement();
   }
 
@@ -176,9 +191,14 @@ class EventDrivenEngine {
     if constexpr (Observer::active) {
       Vec3<double> squares = Vec3<double>::Zero();
       for (const Sphere& s : spheres_) squares += s.v.cwiseProduct(s.v);
-      observer_.start(time(), squares);
+      observer_.start(time(), squares * (scale() * scale()));
     }
+    if constexpr (keeps_energy_accounts) accounts_ = EnergyAccounts{0, 0, time()};
   }
+
+  /// The forcing and dissipation policies, with their state.
+  [[nodiscard]] const Forcing& forcing() const { return forcing_; }
+  [[nodiscard]] const Dissipation& dissipation() const { return dissipation_; }
 
   /// The observer, with what it has accumulated.
   [[nodiscard]] Observer& observer() { return observer_; }
@@ -195,10 +215,10 @@ class EventDrivenEngine {
   void run_until(double t) {
     while (true) {
       const ScheduledEvent next = queue_.next();
-      if (next.particle == no_particle || offset_ + next.time > t) break;
+      if (next.particle == no_particle || real_time_of(offset_ + next.time) > t) break;
       step();
     }
-    clock_ = std::max(clock_, t - offset_);
+    clock_ = std::max(clock_, internal_time_of(t) - offset_);
   }
 
   /// Takes one event from the queue and carries it out; false when no event is left.
@@ -244,7 +264,7 @@ class EventDrivenEngine {
   }
 
   /// Simulated time since the start.
-  [[nodiscard]] double time() const { return offset_ + clock_; }
+  [[nodiscard]] double time() const { return real_time_of(offset_ + clock_); }
   [[nodiscard]] Index size() const { return Index(spheres_.size()); }
   [[nodiscard]] const EventCounts& counts() const { return counts_; }
   [[nodiscard]] const G& geometry() const { return geometry_; }
@@ -258,21 +278,43 @@ class EventDrivenEngine {
   /// Velocities (current: velocities change only at events), in the order they were given.
   [[nodiscard]] Matrix3X<double> velocities() const {
     Matrix3X<double> v(3, size());
-    for (Index k = 0; k < size(); ++k) v.col(user_of_slot_[std::size_t(k)]) = sphere(k).v;
+    for (Index k = 0; k < size(); ++k) v.col(user_of_slot_[std::size_t(k)]) = sphere(k).v * scale();
     return v;
   }
 
-  /// Σ |v|²/2 (unit mass).
-  [[nodiscard]] double kinetic_energy() const {
-    double sum = 0;
-    for (const Sphere& s : spheres_) sum += s.v.squaredNorm();
-    return 0.5 * sum;
-  }
+  /// Σ |v|²/2 (unit mass), summed afresh: O(N).
+  [[nodiscard]] double kinetic_energy() const { return 0.5 * scale() * scale() * squared_speed_sum(); }
   /// Σ v (unit mass).
   [[nodiscard]] Vec3<double> momentum() const {
     Vec3<double> sum = Vec3<double>::Zero();
     for (const Sphere& s : spheres_) sum += s.v;
-    return sum;
+    return sum * scale();
+  }
+
+  /// Energy put in by the forcing and taken out by dissipation (inelastic collisions or the
+  /// sink) since the last start_measurement(), unit mass. Kept only when the scene has a
+  /// forcing (keeps_energy_accounts); zero otherwise.
+  struct EnergyAccounts {
+    double injected = 0;
+    double dissipated = 0;
+    double since = 0;  ///< simulated time the accounts started
+  };
+  [[nodiscard]] EnergyAccounts energy_accounts() const {
+    if constexpr (keeps_energy_accounts) {
+      return accounts_;
+    } else {
+      return {};
+    }
+  }
+
+  /// The global velocity scale: stored velocities times this are the real ones (1 unless the
+  /// dissipation policy rescales velocities).
+  [[nodiscard]] double scale() const {
+    if constexpr (has_velocity_scale) {
+      return scale_.factor;
+    } else {
+      return 1.0;
+    }
   }
 
   /// Largest overlap σ − |r_ij| over all pairs now (0 if none), in length units.
@@ -327,15 +369,38 @@ class EventDrivenEngine {
     std::uint32_t partner_counter = 0;  // collision: partner's counter when predicted
   };
 
-  /// The engine's view for forcing and dissipation policies (KickContext).
+  /// The engine's view for forcing and dissipation policies (KickContext). Sphere indices are
+  /// the engine's storage slots; velocities and kicks are in real units.
   class View {
    public:
     using scalar_type = double;
     explicit View(EventDrivenEngine& engine) : engine_(engine) {}
     [[nodiscard]] Index size() const { return engine_.size(); }
-    [[nodiscard]] Vec3<double> velocity(Index i) const { return engine_.sphere(i).v; }
+    [[nodiscard]] Vec3<double> velocity(Index i) const { return engine_.sphere(i).v * engine_.scale(); }
+    /// v_i += dv; only i's events are re-predicted.
     void kick(Index i, const Vec3<double>& dv) { engine_.kick(i, dv); }
     Random& random() { return engine_.random_; }
+    /// Calls f(j) for each of sphere i's neighbour candidates (the neighbour scheme's: the
+    /// spheres of the adjacent cells, or of i's shell list).
+    template <class F>
+    void for_each_neighbour(Index i, F&& f) const {
+      engine_.neighbors_.for_each_candidate(i, [&](std::int32_t j, const Vec3<double>&) { f(Index{j}); });
+    }
+    /// Σ |v|²/2: O(1) with a velocity scale (a running sum), O(N) otherwise.
+    [[nodiscard]] double kinetic_energy() const {
+      if constexpr (has_velocity_scale) {
+        return 0.5 * engine_.scale_.factor * engine_.scale_.factor * engine_.scale_.squares;
+      } else {
+        return engine_.kinetic_energy();
+      }
+    }
+    /// Every velocity times `factor` (> 0), in O(1): the scale changes, every predicted event
+    /// stays valid in the engine's internal time. Needs a rescaling dissipation policy.
+    void scale_velocities(double factor)
+      requires has_velocity_scale
+    {
+      engine_.scale_all(factor);
+    }
 
    private:
     EventDrivenEngine& engine_;
@@ -467,20 +532,27 @@ class EventDrivenEngine {
     const Vec3<double> n = rij.normalized();
     const Vec3<double> vij = a.v - b.v;
     Vec3<double> dv;
+    // last_collision_ is in internal time, which runs `scale()` times faster than real time.
+    const double tc_internal = options_.tc_duration * scale();
     const bool tc_elastic = options_.tc_duration > 0 &&
-                            (clock_ - last_collision_[std::size_t(i)] < options_.tc_duration ||
-                             clock_ - last_collision_[std::size_t(j)] < options_.tc_duration);
+                            (clock_ - last_collision_[std::size_t(i)] < tc_internal ||
+                             clock_ - last_collision_[std::size_t(j)] < tc_internal);
     if (Dissipation::elastic_collisions || tc_elastic) {
       dv = -n.dot(vij) * n;
       if (tc_elastic) ++counts_.elastic_by_tc;
     } else {
       dv = collision_.pair_velocity_change(n, vij);
     }
+    const double f = scale();
     if constexpr (Observer::active) {
       const double now = time();
-      observer_.velocity_changed(now, a.v, a.v + dv);
-      observer_.velocity_changed(now, b.v, b.v - dv);
-      observer_.pair_collided(rij, dv);
+      observer_.velocity_changed(now, a.v * f, (a.v + dv) * f);
+      observer_.velocity_changed(now, b.v * f, (b.v - dv) * f);
+      observer_.pair_collided(rij, dv * f);
+    }
+    if constexpr (keeps_energy_accounts) {
+      // Loss = (|v_a|² + |v_b|² − |v_a'|² − |v_b'|²)/2 = −dv·(v_ab + dv), from the exchanged dv.
+      accounts_.dissipated -= f * f * dv.dot(vij + dv);
     }
     a.v += dv;
     b.v -= dv;
@@ -518,9 +590,13 @@ class EventDrivenEngine {
     } else {
       s.v += collision_.wall_velocity_change(normal, s.v);
     }
+    const double f = scale();
     if constexpr (Observer::active) {
-      observer_.velocity_changed(time(), before, s.v);
-      observer_.plate_collided(plate, s.v.z() - before.z());
+      observer_.velocity_changed(time(), before * f, s.v * f);
+      observer_.plate_collided(plate, (s.v.z() - before.z()) * f);
+    }
+    if constexpr (keeps_energy_accounts) {
+      accounts_.dissipated += 0.5 * f * f * (before.squaredNorm() - s.v.squaredNorm());
     }
     ++s.counter;
     s.last_partner = -1;
@@ -541,14 +617,75 @@ class EventDrivenEngine {
     predict(i);
   }
 
-  void kick(Index i, const Vec3<double>& dv) {
+  void kick(Index i, const Vec3<double>& dv_real) {
     bring_to_now(i);
     Sphere& s = sphere(i);
-    if constexpr (Observer::active) observer_.velocity_changed(time(), s.v, s.v + dv);
-    s.v += dv;
+    const double f = scale();
+    const Vec3<double> dv = dv_real / f;  // in stored units
+    const Vec3<double> after = s.v + dv;
+    if constexpr (Observer::active) observer_.velocity_changed(time(), s.v * f, after * f);
+    if constexpr (keeps_energy_accounts) {
+      accounts_.injected += 0.5 * f * f * (after.squaredNorm() - s.v.squaredNorm());
+    }
+    if constexpr (has_velocity_scale) scale_.squares += after.squaredNorm() - s.v.squaredNorm();
+    s.v = after;
     ++s.counter;
     s.last_partner = -1;
     predict(i);
+  }
+
+  // Every real velocity times `factor`, in O(1): only the scale and the real-time clock change.
+  // Trajectories are straight lines in the engine's internal time, so every predicted event
+  // stays valid; the real time still to wait for it is divided by the factor.
+  void scale_all(double factor)
+    requires has_velocity_scale
+  {
+    if (!(factor > 0) || !std::isfinite(factor)) {
+      throw RuntimeError("granlayer: velocity rescaling by " + detail::format_value(factor) +
+                         "; it must be positive and finite (is the kinetic energy zero?)");
+    }
+    const double now_internal = offset_ + clock_;
+    const double now_real = real_time_of(now_internal);
+    if constexpr (keeps_energy_accounts) {
+      accounts_.dissipated += 0.5 * scale_.factor * scale_.factor * scale_.squares * (1 - factor * factor);
+    }
+    if constexpr (Observer::active) observer_.velocities_scaled(now_real, factor);
+    scale_.real_base = now_real;
+    scale_.internal_base = now_internal;
+    scale_.factor *= factor;
+    // Kicks keep adding energy that the sink takes out, so the scale drifts without bound (by
+    // about e^-20 over 10^6 kicks at the paper's kick size): stored velocities and internal
+    // time then live at scales where an event's remaining time is a tiny fraction of the clock
+    // and loses its digits. Folding the scale into the velocities when it leaves [1/2, 2]
+    // costs O(N) once per many rescalings.
+    if (scale_.factor < 0.5 || scale_.factor > 2) fold_scale_into_velocities();
+    // The running Σ|u|² collects the rounding of every kick; summing afresh once per N
+    // rescalings keeps it exact to rounding at O(1) per rescaling.
+    if (++scale_.rescalings_since_sum >= size()) {
+      scale_.rescalings_since_sum = 0;
+      scale_.squares = squared_speed_sum();
+    }
+  }
+
+  [[nodiscard]] double squared_speed_sum() const {
+    double sum = 0;
+    for (const Sphere& s : spheres_) sum += s.v.squaredNorm();
+    return sum;
+  }
+  // Real time of internal absolute time τ, and back (identity without a velocity scale).
+  [[nodiscard]] double real_time_of(double internal) const {
+    if constexpr (has_velocity_scale) {
+      return scale_.real_base + (internal - scale_.internal_base) / scale_.factor;
+    } else {
+      return internal;
+    }
+  }
+  [[nodiscard]] double internal_time_of(double real) const {
+    if constexpr (has_velocity_scale) {
+      return scale_.internal_base + (real - scale_.real_base) * scale_.factor;
+    } else {
+      return real;
+    }
   }
 
   // Moves the time origin to now: positions advanced, local times and event times shifted.
@@ -562,6 +699,32 @@ class EventDrivenEngine {
       if (t < free_flight::never) queue_.schedule(i, t - now);
     }
     offset_ += now;
+    clock_ = 0;
+    events_since_rebase_ = 0;
+  }
+
+  // Real velocities become the stored ones (scale 1) and internal time restarts at 0 now:
+  // a common rescaling of every stored velocity and remaining event time, which changes no
+  // trajectory, so no event needs predicting again.
+  void fold_scale_into_velocities()
+    requires has_velocity_scale
+  {
+    const double now = clock_;
+    const double f = scale_.factor;
+    for (Index i = 0; i < size(); ++i) {
+      bring_to_now(i);
+      Sphere& s = sphere(i);
+      s.time = 0;
+      s.v *= f;
+      last_collision_[std::size_t(i)] = (last_collision_[std::size_t(i)] - now) / f;
+      const double t = queue_.time_of(i);
+      if (t < free_flight::never) queue_.schedule(i, (t - now) / f);
+    }
+    scale_.real_base = real_time_of(offset_ + now);
+    scale_.internal_base = 0;
+    scale_.squares = squared_speed_sum();
+    scale_.factor = 1;
+    offset_ = 0;
     clock_ = 0;
     events_since_rebase_ = 0;
   }
@@ -583,7 +746,21 @@ class EventDrivenEngine {
   Neighbors neighbors_;
   ContactBatch batch_;  // scratch of predict()
 
-  double clock_ = 0;   // time since the last rebase
+  // The global velocity scale (has_velocity_scale only): real velocity = factor × stored,
+  // and real time runs as internal time / factor from (internal_base, real_base).
+  struct VelocityScale {
+    double factor = 1;
+    double internal_base = 0;
+    double real_base = 0;
+    double squares = 0;  // Σ |stored v|², kept up to date by kicks
+    Index rescalings_since_sum = 0;
+  };
+  struct NoVelocityScale {};
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<has_velocity_scale, VelocityScale, NoVelocityScale> scale_;
+  struct NoEnergyAccounts {};
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<keeps_energy_accounts, EnergyAccounts, NoEnergyAccounts> accounts_;
+
+  double clock_ = 0;   // internal time since the last rebase
   double offset_ = 0;  // time of the last rebase
   bool large_ = false;  // is_large(size()): worth prefetching neighbours
   std::int64_t events_since_rebase_ = 0;

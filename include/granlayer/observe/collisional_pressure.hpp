@@ -27,6 +27,7 @@ struct NoObserver {
   void velocity_changed(double, const Vec3<double>&, const Vec3<double>&) {}
   void pair_collided(const Vec3<double>&, const Vec3<double>&) {}
   void plate_collided(int, double) {}
+  void velocities_scaled(double, double) {}
 };
 
 /// Time-averaged pressure tensor (diagonal) and plate pressure, in units of m (velocity)² /
@@ -59,6 +60,12 @@ class CollisionalPressure {
   void velocity_changed(double time, const Vec3<double>& before, const Vec3<double>& after) {
     advance_to(time);
     squared_speeds_ += after.cwiseProduct(after) - before.cwiseProduct(before);
+  }
+
+  /// Every velocity was multiplied by `factor` at `time` (a global energy sink).
+  void velocities_scaled(double time, double factor) {
+    advance_to(time);
+    squared_speeds_ *= factor * factor;
   }
 
   /// Two spheres at contact separation `r_ij` = r_i − r_j; sphere i got `dv_i` (unit mass).

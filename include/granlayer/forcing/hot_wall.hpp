@@ -1,0 +1,53 @@
+#pragma once
+/// \file
+/// The paper's hot wall: a sphere that hits a plate gets a random kick in the x–y plane; the
+/// kick is remembered, and the next sphere to hit a plate gets the opposite one.
+///
+/// Collisions conserve momentum and the plates act along z only, so the in-plane momentum is
+/// its initial value plus the kick still owed: exactly zero or one kick away from it, never
+/// drifting (a test checks the equality).
+
+#include <limits>
+
+#include "granlayer/core/error.hpp"
+#include "granlayer/core/random.hpp"
+#include "granlayer/core/types.hpp"
+
+namespace granlayer {
+
+class HotWall {
+ public:
+  HotWall() : HotWall(0.1) {}
+  /// `kick`: standard deviation of each in-plane component, > 0.
+  explicit HotWall(double kick) : kick_(kick) {
+    require_in_range("kick", kick_, std::numeric_limits<double>::min(),
+                     std::numeric_limits<double>::max(), "(0, inf)");
+  }
+
+  template <class Context>
+  void after_pair_collision(Context&, Index, Index) {}
+
+  template <class Context>
+  void after_wall_collision(Context& ctx, Index i, int) {
+    if (owed_) {
+      ctx.kick(i, pending_);
+      owed_ = false;
+      return;
+    }
+    const Vec3<double> dv(kick_ * ctx.random().normal(), kick_ * ctx.random().normal(), 0);
+    ctx.kick(i, dv);
+    pending_ = -dv;
+    owed_ = true;
+  }
+
+  [[nodiscard]] double kick() const { return kick_; }
+  /// The kick the next plate collision will give (zero if none is owed).
+  [[nodiscard]] Vec3<double> owed_kick() const { return owed_ ? pending_ : Vec3<double>::Zero(); }
+
+ private:
+  double kick_;
+  bool owed_ = false;
+  Vec3<double> pending_ = Vec3<double>::Zero();
+};
+
+}  // namespace granlayer

@@ -1,0 +1,164 @@
+#pragma once
+/// \file
+/// Random driving by momentum-conserving pair kicks, the paper's "global" and "local" kicking:
+/// after sphere–sphere collisions, a random pair of spheres other than the colliding pair gets
+/// equal and opposite velocity kicks, each Cartesian component drawn from N(0, kick²). Global
+/// kicks pick the pair anywhere; local kicks pick a sphere anywhere and its partner among its
+/// neighbours. Total momentum is conserved exactly (to rounding), and only the two kicked
+/// spheres' events are re-predicted.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "granlayer/core/error.hpp"
+#include "granlayer/core/random.hpp"
+#include "granlayer/core/types.hpp"
+
+namespace granlayer {
+
+/// How hard and how often the pair kicks come.
+struct KickOptions {
+  /// Standard deviation of each velocity component of a kick, > 0 (velocity units).
+  double kick = 0.1;
+  /// Kicks per sphere–sphere collision, > 0: 1 is the paper's; 0.5 kicks after every second
+  /// collision, 3 gives three kicks after each.
+  double per_collision = 1;
+
+  void validate() const {
+    require_in_range("kick", kick, std::numeric_limits<double>::min(),
+                     std::numeric_limits<double>::max(), "(0, inf)");
+    require_in_range("kicks_per_collision", per_collision, 1e-9, 1e9, "[1e-9, 1e9]");
+  }
+};
+
+namespace detail {
+
+// The shared bookkeeping of both kick rules: how many kicks are due, and the kick itself.
+class PairKicking {
+ public:
+  explicit PairKicking(KickOptions options) : options_(options) { options_.validate(); }
+
+  [[nodiscard]] const KickOptions& options() const { return options_; }
+
+  /// Kicks owed after one more collision (fractions carry over to the next).
+  int due() {
+    credit_ += options_.per_collision;
+    const double whole = std::floor(credit_);
+    credit_ -= whole;
+    return static_cast<int>(whole);
+  }
+
+  template <class Context>
+  void kick_pair(Context& ctx, Index a, Index b) {
+    Random& random = ctx.random();
+    const Vec3<double> dv(options_.kick * random.normal(), options_.kick * random.normal(),
+                          options_.kick * random.normal());
+    ctx.kick(a, dv);
+    ctx.kick(b, -dv);
+  }
+
+  /// A uniformly random sphere other than i and j (needs at least three spheres).
+  template <class Context>
+  static Index other_than(Context& ctx, Index i, Index j) {
+    const auto n = static_cast<std::uint64_t>(ctx.size());
+    while (true) {
+      const auto a = static_cast<Index>(ctx.random().below(n));
+      if (a != i && a != j) return a;
+    }
+  }
+
+  template <class Context>
+  static void require_spheres(const Context& ctx, Index at_least) {
+    if (ctx.size() < at_least) {
+      throw ParameterError("n", "granlayer: pair kicks need at least " + std::to_string(at_least) +
+                                    " spheres (a pair other than the colliding one); the scene has " +
+                                    std::to_string(ctx.size()));
+    }
+  }
+
+  double credit_ = 0;  // kicks owed, a fraction below one between collisions
+
+ private:
+  KickOptions options_;
+};
+
+}  // namespace detail
+
+/// Global kicking: the kicked pair is any two spheres other than the colliding pair.
+class GlobalKick {
+ public:
+  GlobalKick() : GlobalKick(KickOptions{}) {}
+  explicit GlobalKick(KickOptions options) : kicking_(options) {}
+
+  template <class Context>
+  void begin(Context& ctx) {
+    detail::PairKicking::require_spheres(ctx, 4);
+  }
+  template <class Context>
+  void after_pair_collision(Context& ctx, Index i, Index j) {
+    for (int k = kicking_.due(); k > 0; --k) {
+      const Index a = detail::PairKicking::other_than(ctx, i, j);
+      Index b = a;
+      while (b == a) b = detail::PairKicking::other_than(ctx, i, j);
+      kicking_.kick_pair(ctx, a, b);
+    }
+  }
+  template <class Context>
+  void after_wall_collision(Context&, Index, int) {}
+
+  [[nodiscard]] const KickOptions& options() const { return kicking_.options(); }
+
+ private:
+  detail::PairKicking kicking_;
+};
+
+/// Local kicking: one sphere anywhere (other than the colliding pair), its partner drawn
+/// uniformly from its neighbours in the engine's neighbour structure (the adjacent cells with
+/// cell lists, the shell list with neighbour lists), also other than the colliding pair.
+class LocalKick {
+ public:
+  LocalKick() : LocalKick(KickOptions{}) {}
+  explicit LocalKick(KickOptions options) : kicking_(options) {}
+
+  template <class Context>
+  void begin(Context& ctx) {
+    detail::PairKicking::require_spheres(ctx, 4);
+  }
+  template <class Context>
+  void after_pair_collision(Context& ctx, Index i, Index j) {
+    for (int k = kicking_.due(); k > 0; --k) {
+      // A sphere with no neighbour other than i and j is redrawn. Only a very dilute gas has
+      // many such spheres; one with none at all is refused rather than looped over forever.
+      for (int attempt = 0;; ++attempt) {
+        if (attempt == max_attempts) {
+          throw RuntimeError("granlayer: local kicks found no sphere with a neighbour in " +
+                             std::to_string(max_attempts) + " draws; the gas is too dilute "
+                             "for local kicking");
+        }
+        const Index a = detail::PairKicking::other_than(ctx, i, j);
+        near_.clear();
+        ctx.for_each_neighbour(a, [&](Index b) {
+          if (b != i && b != j) near_.push_back(b);
+        });
+        if (near_.empty()) continue;
+        const Index b = near_[ctx.random().below(near_.size())];
+        kicking_.kick_pair(ctx, a, b);
+        break;
+      }
+    }
+  }
+  template <class Context>
+  void after_wall_collision(Context&, Index, int) {}
+
+  [[nodiscard]] const KickOptions& options() const { return kicking_.options(); }
+
+ private:
+  static constexpr int max_attempts = 10000;
+  detail::PairKicking kicking_;
+  std::vector<Index> near_;  // scratch: the drawn sphere's eligible neighbours
+};
+
+}  // namespace granlayer
