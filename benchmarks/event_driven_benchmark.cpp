@@ -6,11 +6,16 @@
 // events are reported per collision as counters.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
+#include <type_traits>
 #include <utility>
 
+#include "granlayer/dissipation/global_sink.hpp"
 #include "granlayer/engine/event_driven.hpp"
+#include "granlayer/forcing/hot_wall.hpp"
+#include "granlayer/forcing/random_kicks.hpp"
 #include "granlayer/geometry/density.hpp"
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/velocities.hpp"
@@ -31,6 +36,30 @@ struct ListsMeasured : Lists {
   using observer = CollisionalPressure;
 };
 
+// Driven scenes (N = 2048, ρ = 0.75): each forcing with the global sink (elastic collisions,
+// the paper's kick 0.1 √(2T)), and global kicks with inelastic collisions (e = e_wall = 0.9,
+// kick 0.1 √2, TC model 1e-6). Their cost is read as a ratio to Lists, the unforced elastic run.
+template <class F, class D>
+struct Driven : Lists {
+  using forcing = F;
+  using dissipation = D;
+};
+using GlobalKickSink = Driven<GlobalKick, GlobalSink>;
+using LocalKickSink = Driven<LocalKick, GlobalSink>;
+using HotWallSink = Driven<HotWall, GlobalSink>;
+using GlobalKickInelastic = Driven<GlobalKick, InelasticCollisions>;
+
+template <class Forcing>
+Forcing paper_forcing() {
+  if constexpr (std::is_same_v<Forcing, HotWall>) {
+    return HotWall(0.1 * std::sqrt(2.0));
+  } else if constexpr (std::is_same_v<Forcing, NoForcing>) {
+    return {};
+  } else {
+    return Forcing(KickOptions{.kick = 0.1 * std::sqrt(2.0)});
+  }
+}
+
 template <class Policies>
 std::unique_ptr<EventDrivenEngine<Slab<>, Policies>> melted_slab(Index n, double density) {
   const Slab<> slab = square_slab_for_density<double>(n, density);
@@ -38,8 +67,11 @@ std::unique_ptr<EventDrivenEngine<Slab<>, Policies>> melted_slab(Index n, double
   const Matrix3X<double> r = lattice_placement(slab, n, random);
   Matrix3X<double> v(3, n);
   thermal_velocities(v, 1.0, random);
+  constexpr bool inelastic = std::is_same_v<Policies, GlobalKickInelastic>;
+  const HardSphereCollision<> rule{inelastic ? 0.9 : 1.0, inelastic ? 0.9 : 1.0};
   auto engine = std::make_unique<EventDrivenEngine<Slab<>, Policies>>(
-      slab, r, v, HardSphereCollision<>{}, EventDrivenOptions{.skin = 0.2});
+      slab, r, v, rule, EventDrivenOptions{.tc_duration = inelastic ? 1e-6 : 0.0, .skin = 0.2},
+      paper_forcing<typename Policies::forcing>());
   engine->run_collisions(20 * n);
   return engine;
 }
@@ -73,10 +105,20 @@ void BM_EventDriven_Observer(benchmark::State& state) {
   run<Policies>(state, 2048, 0.75);
 }
 
+template <class Policies>
+void BM_EventDriven_Forcing(benchmark::State& state) {
+  run<Policies>(state, 2048, 0.75);
+}
+
 }  // namespace
 
 BENCHMARK_TEMPLATE(BM_EventDriven_Observer, Lists)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_Observer, ListsMeasured)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, Lists)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, GlobalKickSink)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, LocalKickSink)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, HotWallSink)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, GlobalKickInelastic)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_SizeLadder, Cells)
     ->ArgsProduct({benchmark::CreateRange(512, 131072, 4), {60, 75}})
     ->Unit(benchmark::kMillisecond);

@@ -28,7 +28,32 @@ if(GRANLAYER_BUILD_TESTS)
     PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(runner.hard.slab runner.hard.list PROPERTIES
     PASS_REGULAR_EXPRESSION "\"max_overlap\": 0[,.e]")
+  # Driving and sinks: a run of each kind reports its power balance; contradictory settings
+  # are refused with the parameter named.
+  add_test(NAME runner.hard.global_kick
+    COMMAND granlayer-hard --n 300 --density 0.7 --e 0.9 --forcing global-kick --collisions 20000 --json)
+  add_test(NAME runner.hard.local_kick_cells
+    COMMAND granlayer-hard --n 300 --density 0.7 --e 0.9 --forcing local-kick --neighbors cells --collisions 20000 --json)
+  add_test(NAME runner.hard.hot_wall_sink
+    COMMAND granlayer-hard --n 300 --density 0.7 --forcing hot-wall --dissipation global-sink --collisions 20000 --json)
+  set_tests_properties(runner.hard.global_kick runner.hard.local_kick_cells runner.hard.hot_wall_sink
+    PROPERTIES PASS_REGULAR_EXPRESSION "\"power_out\": [0-9]")
+  add_test(NAME runner.hard.refuses_forcing_without_dissipation
+    COMMAND granlayer-hard --n 300 --density 0.7 --forcing global-kick)
+  add_test(NAME runner.hard.refuses_sink_without_forcing
+    COMMAND granlayer-hard --n 300 --density 0.7 --dissipation global-sink)
+  add_test(NAME runner.hard.refuses_hot_wall_without_plates
+    COMMAND granlayer-hard --geometry periodic --n 300 --density 0.5 --e 0.9 --forcing hot-wall)
+  set_tests_properties(runner.hard.refuses_forcing_without_dissipation PROPERTIES
+    PASS_REGULAR_EXPRESSION "heats without bound")
+  set_tests_properties(runner.hard.refuses_sink_without_forcing PROPERTIES
+    PASS_REGULAR_EXPRESSION "needs a --forcing")
+  set_tests_properties(runner.hard.refuses_hot_wall_without_plates PROPERTIES
+    PASS_REGULAR_EXPRESSION "needs plates")
   set_tests_properties(runner.hard.slab runner.hard.periodic runner.hard.list
     runner.hard.refuses_bad_density
-    runner.hard.refuses_unknown_flag PROPERTIES LABELS runner)
+    runner.hard.refuses_unknown_flag runner.hard.global_kick runner.hard.local_kick_cells
+    runner.hard.hot_wall_sink runner.hard.refuses_forcing_without_dissipation
+    runner.hard.refuses_sink_without_forcing runner.hard.refuses_hot_wall_without_plates
+    PROPERTIES LABELS runner)
 endif()

@@ -564,9 +564,12 @@ class EventDrivenEngine {
     last_collision_[std::size_t(j)] = clock_;
     ++counts_.collisions;
     if constexpr (!std::is_same_v<Forcing, NoForcing>) {
+      // i and j are predicted below in any case: a kick to them need not predict them first.
+      deferred_ = {i, j};
       View view(*this);
       forcing_.after_pair_collision(view, i, j);
       dissipation_.after_energy_input(view);
+      deferred_ = {no_particle, no_particle};
     }
     predict(i);
     predict(j);
@@ -602,9 +605,11 @@ class EventDrivenEngine {
     s.last_partner = -1;
     ++counts_.wall_collisions;
     if constexpr (!std::is_same_v<Forcing, NoForcing>) {
+      deferred_ = {i, no_particle};  // predicted below
       View view(*this);
       forcing_.after_wall_collision(view, i, plate);
       dissipation_.after_energy_input(view);
+      deferred_ = {no_particle, no_particle};
     }
     predict(i);
   }
@@ -631,7 +636,7 @@ class EventDrivenEngine {
     s.v = after;
     ++s.counter;
     s.last_partner = -1;
-    predict(i);
+    if (i != deferred_[0] && i != deferred_[1]) predict(i);
   }
 
   // Every real velocity times `factor`, in O(1): only the scale and the real-time clock change.
@@ -766,6 +771,8 @@ class EventDrivenEngine {
   std::int64_t events_since_rebase_ = 0;
   std::int64_t events_since_check_ = 0;  // debug builds only
   EventCounts counts_;
+  // Spheres of the event being carried out, predicted at its end: kicks to them skip it.
+  std::array<Index, 2> deferred_{no_particle, no_particle};
 };
 
 }  // namespace granlayer
