@@ -31,6 +31,7 @@
 #include <granlayer/observe/collisional_pressure.hpp>
 #include <granlayer/observe/psi8.hpp>
 #include <granlayer/observe/temperature.hpp>
+#include <granlayer/observe/velocity_distribution.hpp>
 
 using namespace granlayer;
 
@@ -83,6 +84,7 @@ struct Results {
   double power_in = 0, power_out = 0;  // per unit time, over the production run
   Vec3<double> momentum = Vec3<double>::Zero();
   double kick = 0;  // the kick's standard deviation in the run's velocity units
+  double kurtosis_horizontal = 0, kurtosis_vertical = 0;  // sample means (Maxwellian: 3)
 };
 
 // The kick size in velocity units: --kick for inelastic runs, --kick × √(2T₀) for the sink.
@@ -131,6 +133,7 @@ Results run(const G& geometry, Index n, const Scene& scene) {
   const std::int64_t c0 = engine.counts().collisions;
   Psi8Meter<G> psi8(geometry);
   BlockAverage psi8_samples, lateral_samples, normal_samples, normal_plate_samples;
+  BlockAverage kurtosis_h, kurtosis_v;
   double injected = 0, dissipated = 0;
   const double production_start = engine.time();
   const auto clock_start = std::chrono::steady_clock::now();
@@ -141,7 +144,11 @@ Results run(const G& geometry, Index n, const Scene& scene) {
     if (engine.counts().events() == before) break;  // nothing moves any more
     const PressureReading p = engine.observer().reading(engine.time(), geometry.lengths(),
                                                         geometry.diameter, PlateGeometry<G>);
-    const double t = granular_temperature(engine.velocities()).total;
+    const Matrix3X<double> velocities = engine.velocities();
+    const double t = granular_temperature(velocities).total;
+    const VelocityKurtosis kurtosis = velocity_kurtosis(velocities);
+    kurtosis_h.add(kurtosis.horizontal);
+    kurtosis_v.add(kurtosis.vertical);
     lateral_samples.add(p.lateral / t);
     if constexpr (PlateGeometry<G>) {
       normal_samples.add(p.normal_from_virial / t);
@@ -160,6 +167,8 @@ Results run(const G& geometry, Index n, const Scene& scene) {
     out.power_out = dissipated / span;
   }
   out.momentum = engine.momentum();
+  out.kurtosis_horizontal = kurtosis_h.mean();
+  out.kurtosis_vertical = kurtosis_v.mean();
   out.kick = std::is_same_v<Forcing, NoForcing> ? 0.0 : kick_size(scene);
   out.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
@@ -193,7 +202,8 @@ void print(const Results& r, const Scene& scene, bool json) {
         "\"pressure_normal_virial\": %.10g, \"psi8\": %.10g, \"psi8_error\": %.6g, "
         "\"forcing\": \"%s\", \"dissipation\": \"%s\", \"kick\": %.10g, "
         "\"kicks_per_collision\": %.10g, \"power_in\": %.10g, \"power_out\": %.10g, "
-        "\"momentum\": [%.10g, %.10g, %.10g]}\n",
+        "\"momentum\": [%.10g, %.10g, %.10g], \"velocity_kurtosis_horizontal\": %.6g, "
+        "\"velocity_kurtosis_vertical\": %.6g}\n",
         r.n, r.density, scene.geometry.c_str(), scene.height, scene.e,
         scene.e_wall.value_or(scene.e), static_cast<unsigned long long>(scene.seed),
         scene.neighbors.c_str(),
@@ -204,7 +214,7 @@ void print(const Results& r, const Scene& scene, bool json) {
         r.pressure_lateral_error, r.pressure_normal, r.pressure_normal_virial, r.psi8,
         r.psi8_error, scene.forcing.c_str(), scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
-        r.momentum.z());
+        r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical);
     return;
   }
   std::printf("N = %td, rho = %.4f (%s), e = %.3g\n", r.n, r.density, scene.geometry.c_str(), scene.e);
@@ -214,6 +224,8 @@ void print(const Results& r, const Scene& scene, bool json) {
   std::printf("T = %.6g (horizontal %.6g, vertical %.6g), energy drift %.3g, max overlap %.3g\n",
               r.temperature.total, r.temperature.horizontal, r.temperature.vertical,
               r.energy_drift, r.max_overlap);
+  std::printf("velocity kurtosis: horizontal %.4g, vertical %.4g (Maxwellian: 3)\n",
+              r.kurtosis_horizontal, r.kurtosis_vertical);
   std::printf("P_xy/T = %.5g +- %.2g, P_N/T = %.5g (virial %.5g), Psi8 = %.4f +- %.4f\n",
               r.pressure_lateral, r.pressure_lateral_error, r.pressure_normal,
               r.pressure_normal_virial, r.psi8, r.psi8_error);

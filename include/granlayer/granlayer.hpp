@@ -49,3 +49,4 @@
 #include "granlayer/observe/collisional_pressure.hpp"
 #include "granlayer/observe/psi8.hpp"
 #include "granlayer/observe/temperature.hpp"
+#include "granlayer/observe/velocity_distribution.hpp"

@@ -191,9 +191,16 @@ TEST_CASE("a kicked inelastic gas reaches a steady state", "[driven][physics]") 
     temperatures.push_back(2 * engine.kinetic_energy() / (3.0 * 500));
   }
   const auto accounts = engine.energy_accounts();
-  // Balance: their difference is the change of kinetic energy over the window, which in a
-  // steady state is a fluctuation, small against what passed through.
-  CHECK(std::abs(accounts.injected - accounts.dissipated) < 0.05 * accounts.injected);
+  // Balance: injected − dissipated is the change of kinetic energy over the window, which in a
+  // steady state is the difference of two samples of a fluctuating energy: within 4 √2 of its
+  // standard deviation, measured from the samples.
+  double mean = 0, squares = 0;
+  for (const double t : temperatures) mean += t;
+  mean /= double(temperatures.size());
+  for (const double t : temperatures) squares += (t - mean) * (t - mean);
+  const double energy_sd = 1.5 * 500 * std::sqrt(squares / double(temperatures.size() - 1));
+  CHECK(std::abs(accounts.injected - accounts.dissipated) < 4 * std::sqrt(2.0) * energy_sd);
+  CHECK(accounts.injected > 100 * energy_sd);  // so the balance is a real test
   // No drift: the third and fourth quarters agree within four combined standard errors.
   BlockAverage third, fourth;
   for (int k = 200; k < 300; ++k) third.add(temperatures[std::size_t(k)]);
