@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "granlayer/dissipation/global_sink.hpp"
@@ -178,11 +179,19 @@ TEST_CASE("kicks come at the rate asked for", "[driven]") {
   }
 }
 
-TEST_CASE("a kicked inelastic gas reaches a steady state", "[driven][physics]") {
-  // Global kicks, e = 0.9: after a transient, injected and dissipated power agree and the
-  // temperature is stationary. Errors come from block averages of the temperature.
+TEMPLATE_TEST_CASE("a driven inelastic gas reaches a steady state", "[driven][physics]",
+                   GlobalKick, LocalKick, HotWall) {
+  // e = 0.9: after a transient, injected and dissipated power agree and the temperature is
+  // stationary. Errors come from the samples themselves.
   const Slab<> slab = square_slab_for_density<double>(500, 0.6);
-  auto engine = start<Driven<GlobalKick>>(slab, 500, 23, 0.9, GlobalKick(KickOptions{.kick = 0.2}));
+  TestType forcing = [] {
+    if constexpr (std::is_same_v<TestType, HotWall>) {
+      return HotWall(0.5);
+    } else {
+      return TestType(KickOptions{.kick = 0.2});
+    }
+  }();
+  auto engine = start<Driven<TestType>>(slab, 500, 23, 0.9, forcing);
   engine.run_collisions(200000);  // transient
   engine.start_measurement();
   std::vector<double> temperatures;
@@ -201,11 +210,16 @@ TEST_CASE("a kicked inelastic gas reaches a steady state", "[driven][physics]") 
   const double energy_sd = 1.5 * 500 * std::sqrt(squares / double(temperatures.size() - 1));
   CHECK(std::abs(accounts.injected - accounts.dissipated) < 4 * std::sqrt(2.0) * energy_sd);
   CHECK(accounts.injected > 100 * energy_sd);  // so the balance is a real test
-  // No drift: the third and fourth quarters agree within four combined standard errors.
-  BlockAverage third, fourth;
+  // No drift: the third and fourth quarters agree within four standard errors of their
+  // difference. The samples are correlated; the error of a quarter's mean is estimated by block
+  // averaging the whole second half (more blocking levels than a quarter alone has, so slow
+  // correlations are not missed) and scaled by √2 to a quarter's length.
+  BlockAverage third, fourth, second_half;
   for (int k = 200; k < 300; ++k) third.add(temperatures[std::size_t(k)]);
   for (int k = 300; k < 400; ++k) fourth.add(temperatures[std::size_t(k)]);
-  CHECK(std::abs(third.mean() - fourth.mean()) <
-        4 * std::hypot(third.standard_error(), fourth.standard_error()));
+  for (int k = 200; k < 400; ++k) second_half.add(temperatures[std::size_t(k)]);
+  const double quarter_error = std::sqrt(2.0) * second_half.standard_error();
+  CHECK(std::abs(third.mean() - fourth.mean()) < 4 * std::sqrt(2.0) * quarter_error);
   CHECK(engine.max_overlap() < 1e-9);
+  engine.check_invariants();  // and no sphere outside the plates
 }
