@@ -36,13 +36,26 @@ struct KickOptions {
 
 namespace detail {
 
-// The shared bookkeeping of both kick rules: how many kicks are due, and the kick itself.
+// What both kick rules share: the options, how many kicks are due, the kick itself, and the
+// hooks they leave empty. Each rule adds after_pair_collision, which picks the pair.
 class PairKicking {
  public:
   explicit PairKicking(KickOptions options) : options_(options) { options_.validate(); }
 
   [[nodiscard]] const KickOptions& options() const { return options_; }
 
+  template <class Context>
+  void begin(Context& ctx) {
+    // A pair other than the colliding one.
+    if (ctx.size() < 4) {
+      throw ParameterError("n", "granlayer: pair kicks need at least 4 spheres; the scene has " +
+                                    std::to_string(ctx.size()));
+    }
+  }
+  template <class Context>
+  void after_wall_collision(Context&, Index, int) {}
+
+ protected:
   /// Kicks owed after one more collision (fractions carry over to the next).
   int due() {
     credit_ += options_.per_collision;
@@ -70,66 +83,41 @@ class PairKicking {
     }
   }
 
-  template <class Context>
-  static void require_spheres(const Context& ctx, Index at_least) {
-    if (ctx.size() < at_least) {
-      throw ParameterError("n", "granlayer: pair kicks need at least " + std::to_string(at_least) +
-                                    " spheres (a pair other than the colliding one); the scene has " +
-                                    std::to_string(ctx.size()));
-    }
-  }
-
-  double credit_ = 0;  // kicks owed, a fraction below one between collisions
-
  private:
   KickOptions options_;
+  double credit_ = 0;  // kicks owed, a fraction below one between collisions
 };
 
 }  // namespace detail
 
 /// Global kicking: the kicked pair is any two spheres other than the colliding pair.
-class GlobalKick {
+class GlobalKick : public detail::PairKicking {
  public:
-  GlobalKick() : GlobalKick(KickOptions{}) {}
-  explicit GlobalKick(KickOptions options) : kicking_(options) {}
+  GlobalKick() : PairKicking(KickOptions{}) {}
+  explicit GlobalKick(KickOptions options) : PairKicking(options) {}
 
-  template <class Context>
-  void begin(Context& ctx) {
-    detail::PairKicking::require_spheres(ctx, 4);
-  }
   template <class Context>
   void after_pair_collision(Context& ctx, Index i, Index j) {
-    for (int k = kicking_.due(); k > 0; --k) {
-      const Index a = detail::PairKicking::other_than(ctx, i, j);
+    for (int k = due(); k > 0; --k) {
+      const Index a = other_than(ctx, i, j);
       Index b = a;
-      while (b == a) b = detail::PairKicking::other_than(ctx, i, j);
-      kicking_.kick_pair(ctx, a, b);
+      while (b == a) b = other_than(ctx, i, j);
+      kick_pair(ctx, a, b);
     }
   }
-  template <class Context>
-  void after_wall_collision(Context&, Index, int) {}
-
-  [[nodiscard]] const KickOptions& options() const { return kicking_.options(); }
-
- private:
-  detail::PairKicking kicking_;
 };
 
 /// Local kicking: one sphere anywhere (other than the colliding pair), its partner drawn
 /// uniformly from its neighbours in the engine's neighbour structure (the adjacent cells with
 /// cell lists, the shell list with neighbour lists), also other than the colliding pair.
-class LocalKick {
+class LocalKick : public detail::PairKicking {
  public:
-  LocalKick() : LocalKick(KickOptions{}) {}
-  explicit LocalKick(KickOptions options) : kicking_(options) {}
+  LocalKick() : PairKicking(KickOptions{}) {}
+  explicit LocalKick(KickOptions options) : PairKicking(options) {}
 
   template <class Context>
-  void begin(Context& ctx) {
-    detail::PairKicking::require_spheres(ctx, 4);
-  }
-  template <class Context>
   void after_pair_collision(Context& ctx, Index i, Index j) {
-    for (int k = kicking_.due(); k > 0; --k) {
+    for (int k = due(); k > 0; --k) {
       // A sphere with no neighbour other than i and j is redrawn. Only a very dilute gas has
       // many such spheres; one with none at all is refused rather than looped over forever.
       for (int attempt = 0;; ++attempt) {
@@ -138,26 +126,21 @@ class LocalKick {
                              std::to_string(max_attempts) + " draws; the gas is too dilute "
                              "for local kicking");
         }
-        const Index a = detail::PairKicking::other_than(ctx, i, j);
+        const Index a = other_than(ctx, i, j);
         near_.clear();
         ctx.for_each_neighbour(a, [&](Index b) {
           if (b != i && b != j) near_.push_back(b);
         });
         if (near_.empty()) continue;
         const Index b = near_[ctx.random().below(near_.size())];
-        kicking_.kick_pair(ctx, a, b);
+        kick_pair(ctx, a, b);
         break;
       }
     }
   }
-  template <class Context>
-  void after_wall_collision(Context&, Index, int) {}
-
-  [[nodiscard]] const KickOptions& options() const { return kicking_.options(); }
 
  private:
   static constexpr int max_attempts = 10000;
-  detail::PairKicking kicking_;
   std::vector<Index> near_;  // scratch: the drawn sphere's eligible neighbours
 };
 
