@@ -236,6 +236,25 @@ void print(const Results& r, const Scene& scene, bool json) {
   }
 }
 
+// A value in the half-open interval (0, hi], with a message that says so (CLI11's Range prints
+// its bounds to six decimals, so a lower bound of 1e-9 would read as 0).
+CLI::Validator above_zero_up_to(double hi) {
+  return CLI::Validator(
+      [hi](std::string& text) -> std::string {
+        double value = 0;
+        try {
+          value = std::stod(text);
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+        if (!(value > 0 && value <= hi)) {
+          return "value " + text + " is outside (0, " + detail::format_value(hi) + "]";
+        }
+        return {};
+      },
+      "(0, " + detail::format_value(hi) + "]");
+}
+
 // Contradictory settings are refused before anything runs.
 void check_combination(const Scene& scene) {
   const double e_wall = scene.e_wall.value_or(scene.e);
@@ -301,9 +320,9 @@ int main(int argc, char** argv) {
   app.add_option("--height", scene.height, "plate gap H in sigma (slab)")->capture_default_str()
       ->check(CLI::Range(1.0, 10.0));
   app.add_option("--e", scene.e, "sphere-sphere restitution, (0, 1]")->capture_default_str()
-      ->check(CLI::Range(1e-9, 1.0));
+      ->check(above_zero_up_to(1.0));
   app.add_option("--e-wall", scene.e_wall, "sphere-plate restitution, (0, 1]; default: e")
-      ->check(CLI::Range(1e-9, 1.0));
+      ->check(above_zero_up_to(1.0));
   app.add_option("--equilibrate", scene.equilibrate,
                  "sphere-sphere collisions before measuring; default 20 N")
       ->check(CLI::NonNegativeNumber);
@@ -319,7 +338,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"cells", "list"}));
   app.add_option("--skin", scene.skin, "shell skin of --neighbors list, in sigma, (0, 1]")
       ->capture_default_str()
-      ->check(CLI::Range(1e-6, 1.0));
+      ->check(above_zero_up_to(1.0));
   app.add_option("--tc", scene.tc,
                  "TC-model duration (time units); default 0 if elastic, else 1e-5")
       ->check(CLI::NonNegativeNumber);
@@ -334,11 +353,11 @@ int main(int argc, char** argv) {
   app.add_option("--kick", scene.kick,
                  "kick standard deviation per component, > 0; default 0.1 (inelastic: in units "
                  "sigma = m = kT0 = 1; global-sink: in units of sqrt(2 T0))")
-      ->check(CLI::Range(1e-12, 1e6));
+      ->check(above_zero_up_to(1e6));
   app.add_option("--kicks-per-collision", scene.kicks_per_collision,
                  "pair kicks per sphere-sphere collision, in [1e-9, 1e9] (global-kick, local-kick)")
       ->capture_default_str()
-      ->check(CLI::Range(1e-9, 1e9));
+      ->check(above_zero_up_to(1e9));
   app.add_flag("--json", scene.json, "print one JSON object");
   CLI11_PARSE(app, argc, argv);
 
