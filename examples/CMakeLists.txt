@@ -44,6 +44,9 @@ if(GRANLAYER_BUILD_TESTS)
     COMMAND granlayer-hard --n 300 --density 0.7 --dissipation global-sink)
   add_test(NAME runner.hard.refuses_hot_wall_without_plates
     COMMAND granlayer-hard --geometry periodic --n 300 --density 0.5 --e 0.9 --forcing hot-wall)
+  add_test(NAME runner.hard.refuses_zero_restitution COMMAND granlayer-hard --n 300 --density 0.7 --e 0)
+  set_tests_properties(runner.hard.refuses_zero_restitution PROPERTIES
+    PASS_REGULAR_EXPRESSION "--e: value 0 is outside \\(0, 1\\]" LABELS runner)
   set_tests_properties(runner.hard.refuses_forcing_without_dissipation PROPERTIES
     PASS_REGULAR_EXPRESSION "heats without bound")
   set_tests_properties(runner.hard.refuses_sink_without_forcing PROPERTIES
