@@ -629,10 +629,9 @@ class EventDrivenEngine {
     const Vec3<double> dv = dv_real / f;  // in stored units
     const Vec3<double> after = s.v + dv;
     if constexpr (Observer::active) observer_.velocity_changed(time(), s.v * f, after * f);
-    if constexpr (keeps_energy_accounts) {
-      accounts_.injected += 0.5 * f * f * (after.squaredNorm() - s.v.squaredNorm());
-    }
-    if constexpr (has_velocity_scale) scale_.squares += after.squaredNorm() - s.v.squaredNorm();
+    const double squares_added = after.squaredNorm() - s.v.squaredNorm();
+    if constexpr (keeps_energy_accounts) accounts_.injected += 0.5 * f * f * squares_added;
+    if constexpr (has_velocity_scale) scale_.squares += squares_added;
     s.v = after;
     ++s.counter;
     s.last_partner = -1;
@@ -694,14 +693,19 @@ class EventDrivenEngine {
   }
 
   // Moves the time origin to now: positions advanced, local times and event times shifted.
-  void rebase_clock() {
+  // With a `stretch` f ≠ 1 the stored velocities are also multiplied by f and the times still
+  // to come divided by it, which changes no trajectory (fold_scale_into_velocities); f = 1 is
+  // exact, so a plain rebase is unchanged by it.
+  void rebase_clock(double stretch = 1) {
     const double now = clock_;
     for (Index i = 0; i < size(); ++i) {
       bring_to_now(i);
-      sphere(i).time = 0;
-      last_collision_[std::size_t(i)] -= now;
+      Sphere& s = sphere(i);
+      s.time = 0;
+      s.v *= stretch;
+      last_collision_[std::size_t(i)] = (last_collision_[std::size_t(i)] - now) / stretch;
       const double t = queue_.time_of(i);
-      if (t < free_flight::never) queue_.schedule(i, t - now);
+      if (t < free_flight::never) queue_.schedule(i, (t - now) / stretch);
     }
     offset_ += now;
     clock_ = 0;
@@ -714,24 +718,12 @@ class EventDrivenEngine {
   void fold_scale_into_velocities()
     requires has_velocity_scale
   {
-    const double now = clock_;
-    const double f = scale_.factor;
-    for (Index i = 0; i < size(); ++i) {
-      bring_to_now(i);
-      Sphere& s = sphere(i);
-      s.time = 0;
-      s.v *= f;
-      last_collision_[std::size_t(i)] = (last_collision_[std::size_t(i)] - now) / f;
-      const double t = queue_.time_of(i);
-      if (t < free_flight::never) queue_.schedule(i, (t - now) / f);
-    }
-    scale_.real_base = real_time_of(offset_ + now);
+    scale_.real_base = time();
+    rebase_clock(scale_.factor);
+    offset_ = 0;  // the real clock keeps the origin: internal time restarts at 0
     scale_.internal_base = 0;
     scale_.squares = squared_speed_sum();
     scale_.factor = 1;
-    offset_ = 0;
-    clock_ = 0;
-    events_since_rebase_ = 0;
   }
 
   G geometry_;
