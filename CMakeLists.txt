@@ -47,6 +47,17 @@ if(PROJECT_IS_TOP_LEVEL)
   target_compile_options(granlayer_warnings INTERFACE
     $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
 
+  # The soft-sphere engine's force loop uses OpenMP threads where the compiler offers them; the
+  # library itself never requires it (consumers link OpenMP::OpenMP_CXX to get threads).
+  option(GRANLAYER_WITH_OPENMP "Build tests, benchmarks and examples with OpenMP threads" ON)
+  add_library(granlayer_threads INTERFACE)
+  if(GRANLAYER_WITH_OPENMP)
+    find_package(OpenMP COMPONENTS CXX)
+    if(OpenMP_CXX_FOUND)
+      target_link_libraries(granlayer_threads INTERFACE OpenMP::OpenMP_CXX)
+    endif()
+  endif()
+
   if(GRANLAYER_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

@@ -13,7 +13,7 @@ function(granlayer_benchmark topic)
   endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE
-    granlayer::granlayer granlayer_warnings benchmark::benchmark)
+    granlayer::granlayer granlayer_warnings granlayer_threads benchmark::benchmark)
   if(GRANLAYER_BUILD_TESTS)
     add_test(NAME benchmark.${topic}
       COMMAND ${name} --benchmark_min_time=0.001 "--benchmark_filter=${filter}")
@@ -30,3 +30,4 @@ granlayer_benchmark(event_queue)
 granlayer_benchmark(prediction "FreeFlight|Candidates")
 granlayer_benchmark(event_driven "SizeLadder.*/512/75$")
 granlayer_benchmark(neighbor_update "/2048$")
+granlayer_benchmark(soft_sphere "Step<Paper>/1|Forces|Rebuild|Integrator")

@@ -9,6 +9,7 @@
 #include "granlayer/dissipation/global_sink.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 #include "granlayer/engine/event_driven.hpp"
+#include "granlayer/engine/time_stepped.hpp"
 #include "granlayer/forcing/none.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
 #include "granlayer/geometry/slab.hpp"
@@ -94,4 +95,39 @@ TEST_CASE("only a scene that drives or rescales stores energy accounts or a velo
   // count on top.
   STATIC_REQUIRE(sizeof(Driven) >= sizeof(Plain) + sizeof(GlobalKick) + 3 * sizeof(double) - alignof(Driven));
   STATIC_REQUIRE(sizeof(Sunk) >= sizeof(Driven) + 4 * sizeof(double));
+}
+
+namespace {
+struct StillSmooth : SoftSpherePolicies<> {
+  using store = SoftSphereStore<>;
+  using contacts = SmoothSpringDashpot<>;
+  using plates = StillPlates<>;
+  using body_force = NoGravity;
+};
+struct Paper : SoftSpherePolicies<> {};
+struct PaperProbed : SoftSpherePolicies<> {
+  using probe = PlateWorkTotals<>;
+};
+}  // namespace
+
+TEST_CASE("a soft scene stores only the effects it calls for", "[static][sizeof]") {
+  // No spin, no torque: two 3×N arrays fewer per sphere.
+  STATIC_REQUIRE(RoughSphereStore<>::bytes_per_particle - SoftSphereStore<>::bytes_per_particle ==
+                 6 * sizeof(double));
+  STATIC_REQUIRE_FALSE(HasSpinAccessor<SoftSphereStore<>>);
+  using Plain = TimeSteppedEngine<StillSmooth>;
+  using Vibrated = TimeSteppedEngine<Paper>;
+  using Probed = TimeSteppedEngine<PaperProbed>;
+  STATIC_REQUIRE(!Plain::rotates && !Plain::has_gravity && !Plain::plates_move);
+  STATIC_REQUIRE(Vibrated::rotates && Vibrated::has_gravity && Vibrated::plates_move);
+  STATIC_REQUIRE(std::is_empty_v<StillPlates<>> && std::is_empty_v<NoGravity> &&
+                 std::is_empty_v<NoEnergyProbe>);
+  // The paper's scene holds the plate motion, g, the shear dampings and two more store
+  // arrays; nothing else.
+  STATIC_REQUIRE(sizeof(Vibrated) == sizeof(Plain) + sizeof(VibratedPlates<>) +
+                                         sizeof(Gravity<>) + 2 * sizeof(double) +
+                                         2 * sizeof(Matrix3X<double>));
+  // An active probe adds its own state and the energy accounts.
+  STATIC_REQUIRE(sizeof(Probed) ==
+                 sizeof(Vibrated) + sizeof(PlateWorkTotals<>) + sizeof(SoftEnergyAccounts<double>));
 }

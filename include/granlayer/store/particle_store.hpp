@@ -148,4 +148,9 @@ template <class S = double>
 using RoughSphereStore = ParticleStore<S, field::Position, field::Velocity, field::AngularVelocity,
                                        field::Force, field::Torque>;
 
+/// The store of smooth soft spheres that do not rotate: positions, velocities and the force
+/// accumulator, no spin.
+template <class S = double>
+using SoftSphereStore = ParticleStore<S, field::Position, field::Velocity, field::Force>;
+
 }  // namespace granlayer

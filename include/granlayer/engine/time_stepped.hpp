@@ -1,0 +1,643 @@
+#pragma once
+/// \file
+/// The time-stepped soft-sphere engine: spring-dashpot spheres between two plates, integrated
+/// with velocity Verlet, every optional effect chosen at compile time.
+///
+/// A scene is composed of (SoftSpherePolicies below)
+///  - a store: `RoughSphereStore` (spin and torque stored: spheres rotate) or `SoftSphereStore`
+///    (no spin);
+///  - a contact law: `SpringDashpot` (normal + viscous shear) or `SmoothSpringDashpot`;
+///  - a plate motion: `VibratedPlates` or `StillPlates`;
+///  - a body force: `Gravity` or `NoGravity`;
+///  - an energy probe: `NoEnergyProbe`, `PlateWorkTotals` or `PlateWorkMap`.
+/// What a scene leaves out is neither stored nor computed (`if constexpr` throughout).
+///
+/// One step of length dt (velocity Verlet, as LAMMPS's nve/sphere):
+///   v += a dt/2, ω += α dt/2, r += v dt;  forces at the new positions with the half-step
+///   velocities in the dashpots;  v += a dt/2, ω += α dt/2.
+/// The dashpots see velocities half a step old, which makes dissipation first-order accurate in
+/// dt while the elastic part stays second order; docs/accuracy.md shows both orders.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+#include "granlayer/collision/restitution.hpp"
+#include "granlayer/collision/spring_dashpot.hpp"
+#include "granlayer/core/config.hpp"
+#include "granlayer/core/error.hpp"
+#include "granlayer/core/types.hpp"
+#include "granlayer/engine/detail/soft_contacts.hpp"
+#include "granlayer/forcing/gravity.hpp"
+#include "granlayer/forcing/vibrated_plates.hpp"
+#include "granlayer/geometry/slab.hpp"
+#include "granlayer/neighbor/verlet_list.hpp"
+#include "granlayer/observe/energy_input.hpp"
+#include "granlayer/store/concepts.hpp"
+#include "granlayer/store/particle_store.hpp"
+
+namespace granlayer {
+
+/// Time step and neighbour-list settings.
+template <class S = double>
+struct TimeStepOptions {
+  /// k in dt = t_c / k, with t_c the shorter binary contact time; >= 2. The default 50 is the
+  /// paper's resolution; docs/accuracy.md shows what other values cost and give.
+  S steps_per_contact = S(50);
+  /// Verlet skin in units of the sphere diameter, [0, 2]: the list built from cells holds the
+  /// pairs closer than (1 + skin) σ.
+  S skin = S(0.3);
+  /// Margin of the near list in diameters, [0, skin]: the pairs of the Verlet list closer than
+  /// (1 + near_margin) σ, refreshed from it whenever a sphere has moved half the margin. The
+  /// contact search scans only these. 0 or >= skin turns the near list off.
+  S near_margin = S(0.05);
+  /// Threads for the force loop (1 unless built with OpenMP), >= 1.
+  int threads = 1;
+};
+
+/// Energy bookkeeping per unit sphere mass (length²/time²), kept when the probe is active.
+template <class S>
+struct SoftEnergyAccounts {
+  S plate_work[2] = {S(0), S(0)};  ///< Σ (F·v + τ·ω) dt of plate 0 (bottom) and 1 (lid).
+  S drive_work = S(0);             ///< Σ F·v_plate dt: what the plates' motion supplied.
+  S dissipated_pair_normal = S(0);
+  S dissipated_pair_tangential = S(0);
+  S dissipated_plate_normal = S(0);
+  S dissipated_plate_tangential = S(0);
+};
+
+namespace detail {
+struct NoAccounts {};
+}  // namespace detail
+
+/// The parts of a time-stepped scene. The defaults are the paper's vibrated layer: rough
+/// rotating spheres, plates vibrated sinusoidally, gravity, no energy probe. A scene changes
+/// only what differs: `struct Probed : SoftSpherePolicies<> { using probe = PlateWorkMap<>; };`.
+template <class S = double>
+struct SoftSpherePolicies {
+  using store = RoughSphereStore<S>;  ///< RoughSphereStore (spin) or SoftSphereStore (none)
+  using contacts = SpringDashpot<S>;  ///< SpringDashpot or SmoothSpringDashpot
+  using plates = VibratedPlates<S>;   ///< VibratedPlates or StillPlates
+  using body_force = Gravity<S>;      ///< Gravity or NoGravity
+  using probe = NoEnergyProbe;        ///< NoEnergyProbe, PlateWorkTotals or PlateWorkMap
+};
+
+/// Soft spheres between two plates, composed from `Policies` (see SoftSpherePolicies); the file
+/// comment describes the step.
+template <class Policies = SoftSpherePolicies<>>
+class TimeSteppedEngine {
+ public:
+  using Store = typename Policies::store;
+  using Contact = typename Policies::contacts;
+  using Plates = typename Policies::plates;
+  using BodyForce = typename Policies::body_force;
+  using Probe = typename Policies::probe;
+  using scalar_type = typename Store::scalar_type;
+  using S = scalar_type;
+
+  static constexpr bool rotates = Store::template has<field::AngularVelocity>;
+  static constexpr bool shears = Contact::has_shear;
+  static constexpr bool has_gravity = BodyForce::acts;
+  static constexpr bool plates_move = Plates::moves;
+  static constexpr bool probing = Probe::active;
+
+  static_assert(MovingParticles<Store> && Store::template has<field::Force>,
+                "TimeSteppedEngine: the store needs positions, velocities and forces");
+  static_assert(!rotates || Store::template has<field::Torque>,
+                "TimeSteppedEngine: a store with spin needs the Torque field too");
+  static_assert(!rotates || shears,
+                "TimeSteppedEngine: smooth contacts exert no torque; use a store without spin");
+
+  /// Sets up the scene and computes the forces of the starting state. Throws ParameterError
+  /// for a parameter out of range (a time step above the stability limit included) and for a
+  /// sphere outside the plates.
+  TimeSteppedEngine(Store particles, const Slab<S>& slab, Contact contacts,
+                    TimeStepOptions<S> options = {}, Plates plates = {}, BodyForce gravity = {},
+                    Probe probe = {})
+      : particles_(std::move(particles)),
+        slab_(validated(slab)),
+        contacts_(contacts),
+        plates_(plates),
+        gravity_(gravity),
+        probe_(std::move(probe)),
+        options_(validated(options)),
+        list_(slab_, slab_.diameter, options_.skin * slab_.diameter),
+        near_(slab_, slab_.diameter, options_.near_margin * slab_.diameter),
+        use_near_(options_.near_margin > 0 && options_.near_margin < options_.skin) {
+    contacts_.validate();
+    plates_.validate();
+    gravity_.validate();
+    dt_ = contacts_.contact_time() / options_.steps_per_contact;
+    require_stable_step();
+    check_inside_plates();
+    threads_ = std::max(1, options_.threads);
+#if !defined(_OPENMP)
+    threads_ = 1;
+#endif
+    buffers_.resize(std::size_t(threads_ - 1));
+    rebuild_list();
+    particles_.forces().setZero(3, particles_.size());
+    if constexpr (rotates) particles_.torques().setZero(3, particles_.size());
+    add_pair_forces();
+    add_plate_forces</*record=*/false>();
+  }
+
+  /// Advances one time step.
+  void step() { run(1); }
+
+  /// Advances `count` steps. Inside a run the second half kick of one step and the first half
+  /// kick of the next are one kick of a full dt (the leapfrog form of velocity Verlet), so
+  /// velocities are at full steps only between calls.
+  void run(Index count) {
+    require_in_range<Index>("steps", count, 0, std::numeric_limits<Index>::max(), "[0, 2^63)");
+    if (count == 0) return;
+    kick(dt_ / 2);
+    drift();
+    for (Index k = 0; k < count; ++k) {
+      time_ = S(steps_ + 1) * dt_;  // a product, not a running sum: no drift over 10^9 steps
+      if (moved_beyond_skin_) {
+        rebuild_list();
+      } else if (use_near_ && moved_beyond_margin_) {
+        near_.rebuild_from(list_, particles_.positions());
+      }
+      add_pair_forces();
+      add_plate_forces</*record=*/probing>();
+      ++steps_;
+      if (k + 1 < count) {
+        kick(dt_);
+        drift();
+      } else {
+        kick(dt_ / 2);
+      }
+    }
+  }
+
+  /// Recomputes the forces of the present state without moving anything: what every step does
+  /// between its two kicks (the neighbour lists are refreshed if the spheres moved far enough).
+  /// For benchmarks of the force loop alone.
+  void refresh_forces() {
+    if (largest_displacement2(list_) > list_.rebuild_trigger2()) {
+      rebuild_list();
+    } else if (use_near_ && largest_displacement2(near_) > near_.rebuild_trigger2()) {
+      near_.rebuild_from(list_, particles_.positions());
+    }
+    particles_.forces().setZero();
+    if constexpr (rotates) particles_.torques().setZero();
+    add_pair_forces();
+    add_plate_forces</*record=*/false>();
+  }
+
+  /// Advances by at least `duration` (time units): ceil(duration / dt) steps.
+  void run_for(S duration) {
+    require_in_range("duration", duration, S(0), std::numeric_limits<S>::max(), "[0, inf)");
+    run(Index(std::ceil(duration / dt_ - S(1e-9))));
+  }
+
+  [[nodiscard]] S time() const { return time_; }
+  [[nodiscard]] S dt() const { return dt_; }
+  [[nodiscard]] Index steps() const { return steps_; }
+  [[nodiscard]] int threads() const { return threads_; }
+  [[nodiscard]] const Store& particles() const { return particles_; }
+  [[nodiscard]] const Slab<S>& slab() const { return slab_; }
+  [[nodiscard]] const Contact& contacts() const { return contacts_; }
+  [[nodiscard]] const Plates& plates() const { return plates_; }
+  [[nodiscard]] const VerletList<S>& neighbor_list() const { return list_; }
+  [[nodiscard]] Probe& probe() requires probing { return probe_; }
+  [[nodiscard]] const Probe& probe() const requires probing { return probe_; }
+  [[nodiscard]] const SoftEnergyAccounts<S>& energy_accounts() const requires probing {
+    return accounts_;
+  }
+  /// Starts a new averaging window: the probe and the accounts restart from zero.
+  void reset_energy_accounts() requires probing {
+    accounts_ = {};
+    probe_.reset();
+  }
+
+  /// Height of the bottom plate now (the lid is `slab().height` above it).
+  [[nodiscard]] S plate_offset() const { return plates_.offset(time_); }
+
+  /// Kinetic energy per unit sphere mass, translation plus rotation (I = m σ²/10).
+  [[nodiscard]] S kinetic_energy() const {
+    S energy = particles_.velocities().squaredNorm() / 2;
+    if constexpr (rotates) {
+      energy += slab_.diameter * slab_.diameter / 20 * particles_.angular_velocities().squaredNorm();
+    }
+    return energy;
+  }
+  /// Gravitational energy per unit sphere mass, Σ g z (0 without gravity).
+  [[nodiscard]] S potential_energy() const {
+    if constexpr (has_gravity) {
+      return gravity_.acceleration * particles_.positions().row(2).sum();
+    } else {
+      return S(0);
+    }
+  }
+  /// Elastic energy per unit sphere mass stored in sphere–sphere contacts, Σ Y δ²/2.
+  [[nodiscard]] S pair_elastic_energy() const {
+    const S sigma = slab_.diameter;
+    S energy = 0;
+    list_.for_each_pair(particles_.positions(), [&](Index, Index, const Vec3<S>& d) {
+      const S r = d.norm();
+      if (r < sigma) energy += contacts_.sphere.young * (sigma - r) * (sigma - r) / 2;
+    });
+    return energy;
+  }
+  /// Elastic energy per unit sphere mass stored in sphere–plate contacts, Σ Y_w δ²/2.
+  [[nodiscard]] S plate_elastic_energy() const {
+    const S sigma = slab_.diameter;
+    const S bottom = plate_offset();
+    S energy = 0;
+    for (Index i = 0; i < particles_.size(); ++i) {
+      const S z = particles_.positions()(2, i);
+      const S low = sigma / 2 - (z - bottom);
+      const S high = z + sigma / 2 - (bottom + slab_.height);
+      if (low > 0) energy += contacts_.plate.young * low * low / 2;
+      if (high > 0) energy += contacts_.plate.young * high * high / 2;
+    }
+    return energy;
+  }
+
+ private:
+  struct ForceBuffer {
+    Matrix3X<S> force;
+    Matrix3X<S> spin_up;
+    std::vector<std::int32_t> touching;
+    S dissipated_normal = 0;
+    S dissipated_tangential = 0;
+  };
+
+  static const Slab<S>& validated(const Slab<S>& slab) {
+    slab.validate();
+    return slab;
+  }
+  static TimeStepOptions<S> validated(TimeStepOptions<S> options) {
+    require_in_range("steps_per_contact", options.steps_per_contact, S(2),
+                     std::numeric_limits<S>::max(), "[2, inf)");
+    require_in_range("skin", options.skin, S(0), S(2), "[0, 2] (in diameters)");
+    require_in_range("near_margin", options.near_margin, S(0), S(2), "[0, 2] (in diameters)");
+    require_in_range("threads", options.threads, 1, 1024, "[1, 1024]");
+    return options;
+  }
+
+  // Velocity Verlet on the stiffest undamped contact, ω₀² = max(2Y, Y_w), is stable for
+  // dt < 2/ω₀; damping only lowers the bound, so a step at or above it cannot be right.
+  void require_stable_step() const {
+    const S omega2 = std::max(2 * contacts_.sphere.young, contacts_.plate.young);
+    const S limit = S(2) / std::sqrt(omega2);
+    if (!(dt_ < limit)) {
+      throw ParameterError("steps_per_contact",
+                           "granlayer: parameter 'steps_per_contact' = " +
+                               detail::format_value(options_.steps_per_contact) + " gives dt = " +
+                               detail::format_value(dt_) +
+                               " at or above the stability limit 2/sqrt(max(2Y, Y_w)) = " +
+                               detail::format_value(limit) + "; allowed: > " +
+                               detail::format_value(contacts_.contact_time() / limit));
+    }
+  }
+
+  void check_inside_plates() const {
+    const S bottom = plate_offset();
+    for (Index i = 0; i < particles_.size(); ++i) {
+      const S z = particles_.positions()(2, i);
+      if (!(z > bottom && z < bottom + slab_.height) || !particles_.positions().col(i).allFinite()) {
+        throw ParameterError("positions", "granlayer: parameter 'positions': sphere " +
+                                              std::to_string(i) + " has z = " +
+                                              detail::format_value(z) +
+                                              "; allowed: strictly between the plates, (" +
+                                              detail::format_value(bottom) + ", " +
+                                              detail::format_value(bottom + slab_.height) + ")");
+      }
+    }
+  }
+
+  // The pairs the contact search scans.
+  [[nodiscard]] const VerletList<S>& candidates() const { return use_near_ ? near_ : list_; }
+
+  void rebuild_list() {
+    // Periodic coordinates are folded only here: between rebuilds the list's stored images
+    // assume the positions it was built on.
+    auto& r = particles_.positions();
+    for (Index i = 0; i < particles_.size(); ++i) {
+      r(0, i) = granlayer::detail::fold_into_box(r(0, i), slab_.lx);
+      r(1, i) = granlayer::detail::fold_into_box(r(1, i), slab_.ly);
+    }
+    list_.rebuild(r);
+    if (use_near_) near_.rebuild_from(list_, r);
+  }
+
+  // v += a h, ω += α h, gravity included. Whole-array passes: they vectorise.
+  void kick(S h) {
+    particles_.velocities().noalias() += h * particles_.forces();
+    if constexpr (has_gravity) particles_.velocities().row(2).array() -= h * gravity_.acceleration;
+    if constexpr (rotates) particles_.angular_velocities().noalias() += h * particles_.torques();
+  }
+
+  // r += v dt, then the accumulators restart from zero for the next force evaluation.
+  void drift() {
+    auto& r = particles_.positions();
+    r.noalias() += dt_ * particles_.velocities();
+    moved_beyond_skin_ = largest_displacement2(list_) > list_.rebuild_trigger2();
+    if (use_near_ && !moved_beyond_skin_) {
+      moved_beyond_margin_ = largest_displacement2(near_) > near_.rebuild_trigger2();
+    }
+    particles_.forces().setZero();
+    if constexpr (rotates) particles_.torques().setZero();
+  }
+
+  // The largest squared displacement of a sphere since `list` was built: a max-reduction with
+  // no early exit, so it vectorises.
+  [[nodiscard]] S largest_displacement2(const VerletList<S>& list) const {
+    const S* now = particles_.positions().data();
+    const S* then = list.reference_positions().data();
+    const Index n = particles_.size();
+    S largest = 0;
+    for (Index i = 0; i < n; ++i) {
+      const S dx = now[3 * i] - then[3 * i];
+      const S dy = now[3 * i + 1] - then[3 * i + 1];
+      const S dz = now[3 * i + 2] - then[3 * i + 2];
+      largest = std::max(largest, dx * dx + dy * dy + dz * dz);
+    }
+    return largest;
+  }
+
+  [[nodiscard]] S shear() const {
+    if constexpr (shears) {
+      return contacts_.shear;
+    } else {
+      return S(0);
+    }
+  }
+  [[nodiscard]] S plate_shear() const {
+    if constexpr (shears) {
+      return contacts_.plate_shear;
+    } else {
+      return S(0);
+    }
+  }
+
+  // Sphere–sphere forces of listed pairs [begin, end), into `a` and `alpha`. Two passes: a
+  // branch-free distance filter collects the pairs in contact (most listed pairs are not, and a
+  // branch on each would be mispredicted often), then the kernel runs on those alone.
+  template <bool Dissipation>
+  void add_pair_forces_range(Index begin, Index end, std::vector<std::int32_t>& touching, S* a,
+                             S* alpha, S& lost_normal, S& lost_tangential) const {
+    const S* x = particles_.positions().data();
+    const S* v = particles_.velocities().data();
+    const S* w = nullptr;
+    if constexpr (rotates) w = particles_.angular_velocities().data();
+    const std::int32_t* firsts = candidates().firsts().data();
+    const std::int32_t* seconds = candidates().seconds().data();
+    const std::uint8_t* codes = candidates().shift_codes().data();
+    const S sigma = slab_.diameter;
+    const S sigma2 = sigma * sigma;
+    const S gamma_s = shear();
+    const NormalContact<S> law = contacts_.sphere;
+
+    touching.resize(std::size_t(end - begin));
+    std::int32_t* found = touching.data();
+    std::size_t count = 0;
+    const Index unshifted_end = std::min(end, candidates().unshifted_count());
+    for (Index k = begin; k < unshifted_end; ++k) {
+      const Index i = firsts[k];
+      const Index j = seconds[k];
+      const S dx = x[3 * i] - x[3 * j];
+      const S dy = x[3 * i + 1] - x[3 * j + 1];
+      const S dz = x[3 * i + 2] - x[3 * j + 2];
+      found[count] = std::int32_t(k);
+      count += std::size_t(dx * dx + dy * dy + dz * dz < sigma2);
+    }
+    for (Index k = std::max(begin, candidates().unshifted_count()); k < end; ++k) {
+      const Index i = firsts[k];
+      const Index j = seconds[k];
+      const Vec3<S>& shift = candidates().shift(codes[k]);
+      const S dx = x[3 * i] - x[3 * j] + shift[0];
+      const S dy = x[3 * i + 1] - x[3 * j + 1] + shift[1];
+      const S dz = x[3 * i + 2] - x[3 * j + 2] + shift[2];
+      found[count] = std::int32_t(k);
+      count += std::size_t(dx * dx + dy * dy + dz * dz < sigma2);
+    }
+
+    for (std::size_t m = 0; m < count; ++m) {
+      const Index k = found[m];
+      const Index i = firsts[k];
+      const Index j = seconds[k];
+      const Vec3<S>& shift = candidates().shift(codes[k]);
+      const S d[3] = {x[3 * i] - x[3 * j] + shift[0], x[3 * i + 1] - x[3 * j + 1] + shift[1],
+                      x[3 * i + 2] - x[3 * j + 2] + shift[2]};
+      const S r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      const S dv[3] = {v[3 * i] - v[3 * j], v[3 * i + 1] - v[3 * j + 1],
+                       v[3 * i + 2] - v[3 * j + 2]};
+      S spin_sum[3] = {0, 0, 0};
+      if constexpr (rotates) {
+        for (int c = 0; c < 3; ++c) spin_sum[c] = w[3 * i + c] + w[3 * j + c];
+      }
+      detail::ContactResult<S> contact{};
+      detail::pair_contact<S, shears, rotates, Dissipation>(law, gamma_s, sigma, d, r2, dv,
+                                                            spin_sum, contact);
+      for (int c = 0; c < 3; ++c) {
+        a[3 * i + c] += contact.force[c];
+        a[3 * j + c] -= contact.force[c];
+      }
+      if constexpr (rotates) {
+        for (int c = 0; c < 3; ++c) {
+          alpha[3 * i + c] += contact.spin_up[c];
+          alpha[3 * j + c] += contact.spin_up[c];
+        }
+      }
+      if constexpr (Dissipation) {
+        lost_normal += contact.dissipated_normal;
+        if constexpr (shears) lost_tangential += contact.dissipated_tangential;
+      }
+    }
+  }
+
+  void add_pair_forces() {
+    const Index n = particles_.size();
+    const Index pairs = candidates().pair_count();
+    S* a = particles_.forces().data();
+    S* alpha = nullptr;
+    if constexpr (rotates) alpha = particles_.torques().data();
+    if (threads_ == 1) {
+      S lost_normal = 0;
+      S lost_tangential = 0;
+      add_pair_forces_range<probing>(0, pairs, touching_, a, alpha, lost_normal, lost_tangential);
+      pair_lost_normal_ = lost_normal;
+      pair_lost_tangential_ = lost_tangential;
+      return;
+    }
+#if defined(_OPENMP)
+    // Each thread takes an equal run of listed pairs and writes into its own buffer (thread 0
+    // into the store), so no two threads touch one force; add_plate_forces sums the buffers.
+#pragma omp parallel num_threads(threads_)
+    {
+      const int t = omp_get_thread_num();
+      const Index begin = pairs * t / threads_;
+      const Index end = pairs * (t + 1) / threads_;
+      S* ta = a;
+      S* talpha = alpha;
+      std::vector<std::int32_t>* scratch = &touching_;
+      if (t > 0) {
+        ForceBuffer& buffer = buffers_[std::size_t(t - 1)];
+        buffer.force.setZero(3, n);
+        ta = buffer.force.data();
+        if constexpr (rotates) {
+          buffer.spin_up.setZero(3, n);
+          talpha = buffer.spin_up.data();
+        }
+        scratch = &buffer.touching;
+      }
+      S lost_normal = 0;
+      S lost_tangential = 0;
+      add_pair_forces_range<probing>(begin, end, *scratch, ta, talpha, lost_normal,
+                                     lost_tangential);
+      if (t > 0) {
+        buffers_[std::size_t(t - 1)].dissipated_normal = lost_normal;
+        buffers_[std::size_t(t - 1)].dissipated_tangential = lost_tangential;
+      } else {
+        pair_lost_normal_ = lost_normal;
+        pair_lost_tangential_ = lost_tangential;
+      }
+    }
+    for (const ForceBuffer& buffer : buffers_) {
+      pair_lost_normal_ += buffer.dissipated_normal;
+      pair_lost_tangential_ += buffer.dissipated_tangential;
+    }
+#endif
+  }
+
+  // The other threads' buffers summed in, then the plate forces; when `Record`, the work each
+  // plate does goes to the probe and the accounts. A sphere found beyond a plate stops the run
+  // loudly.
+  template <bool Record>
+  void add_plate_forces() {
+    for (ForceBuffer& buffer : buffers_) {
+      particles_.forces() += buffer.force;
+      if constexpr (rotates) particles_.torques() += buffer.spin_up;
+    }
+    const Index n = particles_.size();
+    const S* x = particles_.positions().data();
+    const S* v = particles_.velocities().data();
+    S* a = particles_.forces().data();
+    const S* w = nullptr;
+    S* alpha = nullptr;
+    if constexpr (rotates) {
+      w = particles_.angular_velocities().data();
+      alpha = particles_.torques().data();
+    }
+    const S sigma = slab_.diameter;
+    const S radius = sigma / 2;
+    const S bottom = plates_.offset(time_);
+    const S top = bottom + slab_.height;
+    const S plate_speed = plates_.velocity(time_);
+    const S half = dt_ / 2;
+    const S gamma_s = plate_shear();
+    const NormalContact<S> law = contacts_.plate;
+    bool escaped = false;
+    S work[2] = {0, 0};
+    S drive = 0;
+    S lost_normal = 0;
+    S lost_tangential = 0;
+    for (Index i = 0; i < n; ++i) {
+      const S z = x[3 * i + 2];
+      const S low = radius - (z - bottom);
+      const S high = z + radius - top;
+      if (low <= 0 && high <= 0) continue;  // most spheres, most steps: nothing to do
+      // Written so that NaN positions count as escaped too.
+      escaped |= !(low < radius && high < radius);
+      const int plate = low > 0 ? 0 : 1;
+      const S up = plate == 0 ? S(1) : S(-1);
+      detail::ContactResult<S> contact{};
+      detail::plate_contact<S, shears, rotates, Record>(law, gamma_s, sigma, up,
+                                                         plate == 0 ? low : high, v + 3 * i,
+                                                         w ? w + 3 * i : nullptr, plate_speed,
+                                                         contact);
+      for (int c = 0; c < 3; ++c) a[3 * i + c] += contact.force[c];
+      if constexpr (rotates) {
+        for (int c = 0; c < 3; ++c) alpha[3 * i + c] += contact.spin_up[c];
+      }
+      if constexpr (Record) {
+        // F·v(t) dt, with v(t) the full-step velocity the coming half kick gives, is exactly
+        // the kinetic energy this force adds over the two half kicks around its evaluation.
+        S full[3];
+        for (int c = 0; c < 3; ++c) full[c] = v[3 * i + c] + half * a[3 * i + c];
+        if constexpr (has_gravity) full[2] -= half * gravity_.acceleration;
+        S p = contact.force[0] * full[0] + contact.force[1] * full[1] +
+              contact.force[2] * full[2];
+        if constexpr (rotates) {
+          const S inertia = sigma * sigma / 10;  // I / m
+          for (int c = 0; c < 3; ++c) {
+            p += inertia * contact.spin_up[c] * (w[3 * i + c] + half * alpha[3 * i + c]);
+          }
+        }
+        const S done = p * dt_;
+        work[plate] += done;
+        probe_.add_plate_work(Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done);
+        drive += contact.force[2] * plate_speed * dt_;
+        lost_normal += contact.dissipated_normal * dt_;
+        if constexpr (shears) lost_tangential += contact.dissipated_tangential * dt_;
+      }
+    }
+    if (escaped) throw_escaped();
+    if constexpr (Record) {
+      probe_.end_step(dt_);
+      accounts_.plate_work[0] += work[0];
+      accounts_.plate_work[1] += work[1];
+      accounts_.drive_work += drive;
+      accounts_.dissipated_plate_normal += lost_normal;
+      accounts_.dissipated_plate_tangential += lost_tangential;
+      accounts_.dissipated_pair_normal += pair_lost_normal_ * dt_;
+      accounts_.dissipated_pair_tangential += pair_lost_tangential_ * dt_;
+    } else {
+      (void)half;
+    }
+  }
+
+  [[noreturn]] void throw_escaped() const {
+    const S bottom = plates_.offset(time_);
+    for (Index i = 0; i < particles_.size(); ++i) {
+      const S z = particles_.positions()(2, i);
+      if (!(z > bottom && z < bottom + slab_.height)) {
+        throw RuntimeError("granlayer: sphere " + std::to_string(i) + " left the plates at t = " +
+                           detail::format_value(time_) + " (z = " + detail::format_value(z) +
+                           ", plates at " + detail::format_value(bottom) + " and " +
+                           detail::format_value(bottom + slab_.height) +
+                           "): the contacts are too soft for the forcing, or dt too large");
+      }
+    }
+    throw RuntimeError("granlayer: a sphere left the plates at t = " +
+                       detail::format_value(time_));
+  }
+
+  Store particles_;
+  Slab<S> slab_;
+  Contact contacts_;
+  GRANLAYER_NO_UNIQUE_ADDRESS Plates plates_;
+  GRANLAYER_NO_UNIQUE_ADDRESS BodyForce gravity_;
+  GRANLAYER_NO_UNIQUE_ADDRESS Probe probe_;
+  TimeStepOptions<S> options_;
+  VerletList<S> list_;  // pairs within (1 + skin) σ, built from cells
+  VerletList<S> near_;  // pairs within (1 + near_margin) σ, built from list_
+  bool use_near_;
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<probing, SoftEnergyAccounts<S>,
+                                                 detail::NoAccounts>
+      accounts_{};
+  std::vector<ForceBuffer> buffers_;
+  std::vector<std::int32_t> touching_;  // scratch: the listed pairs in contact this step
+  S dt_ = 0;
+  S time_ = 0;
+  Index steps_ = 0;
+  int threads_ = 1;
+  bool moved_beyond_skin_ = false;
+  bool moved_beyond_margin_ = false;
+  S pair_lost_normal_ = 0;
+  S pair_lost_tangential_ = 0;
+};
+
+}  // namespace granlayer

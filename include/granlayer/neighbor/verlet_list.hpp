@@ -1,0 +1,198 @@
+#pragma once
+/// \file
+/// A Verlet list for time-stepped soft spheres: every pair closer than cutoff + skin, listed
+/// once, built on a cell grid, and kept until some sphere has moved half the skin.
+///
+/// Between rebuilds no pair can come within the cutoff without being listed: two spheres each
+/// moved at most skin/2. The periodic image of each pair is fixed at build time (a shift code
+/// per pair), so the force loop subtracts positions and adds a stored shift instead of folding
+/// the separation; positions must therefore not be wrapped between rebuilds.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "granlayer/core/error.hpp"
+#include "granlayer/core/types.hpp"
+#include "granlayer/geometry/concepts.hpp"
+#include "granlayer/neighbor/cell_grid.hpp"
+
+namespace granlayer {
+
+/// Half Verlet list over a geometry of scalar type `S`.
+template <class S = double>
+class VerletList {
+ public:
+  using scalar_type = S;
+
+  /// Lists pairs closer than `cutoff` + `skin` (length units, cutoff > 0, skin >= 0).
+  template <Geometry G>
+    requires std::same_as<typename G::scalar_type, S>
+  VerletList(const G& geometry, S cutoff, S skin)
+      : grid_(geometry, checked_range(cutoff, skin)),
+        range2_((cutoff + skin) * (cutoff + skin)),
+        trigger2_(skin * skin / 4),
+        lengths_(geometry.lengths()),
+        periodic_(G::periodic) {
+    for (int code = 0; code < 27; ++code) {
+      const std::array<int, 3> image{code / 9 - 1, (code / 3) % 3 - 1, code % 3 - 1};
+      for (int axis = 0; axis < 3; ++axis) shifts_[code][axis] = S(image[axis]) * lengths_[axis];
+    }
+  }
+
+  /// Lists the pairs of `positions` and remembers them as the reference for `needs_rebuild`.
+  void rebuild(const Matrix3X<S>& positions) {
+    grid_.rebuild(positions);
+    reference_ = positions;
+    firsts_.clear();
+    seconds_.clear();
+    shift_codes_.clear();
+    // Pairs come out cell by cell, so neighbouring entries touch neighbouring spheres. Pairs
+    // seen through no periodic image go first, so the force loop can skip the shift for them.
+    shifted_.clear();
+    grid_.for_each_candidate_pair([&](Index i, Index j) {
+      Vec3<S> d = positions.col(i) - positions.col(j);
+      int code = 0;
+      for (int axis = 0; axis < 3; ++axis) {
+        int image = 0;
+        if (periodic_[axis]) {
+          const S half = lengths_[axis] / 2;
+          image = (d[axis] < -half) - (d[axis] > half);
+          d[axis] += S(image) * lengths_[axis];
+        }
+        code = code * 3 + (image + 1);
+      }
+      if (d.squaredNorm() < range2_) {
+        if (code == unshifted_code) {
+          firsts_.push_back(static_cast<std::int32_t>(i));
+          seconds_.push_back(static_cast<std::int32_t>(j));
+          shift_codes_.push_back(static_cast<std::uint8_t>(code));
+        } else {
+          shifted_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j),
+                              static_cast<std::uint8_t>(code)});
+        }
+      }
+    });
+    unshifted_count_ = Index(firsts_.size());
+    for (const ShiftedPair& pair : shifted_) {
+      firsts_.push_back(pair.i);
+      seconds_.push_back(pair.j);
+      shift_codes_.push_back(pair.code);
+    }
+    ++builds_;
+  }
+
+  /// Lists the pairs of `outer` (a list with at least this list's range) that are within this
+  /// list's range now: much cheaper than a rebuild from cells. Valid as long as `outer` is: a
+  /// pair missing from `outer` cannot come within the cutoff before `outer` needs a rebuild.
+  void rebuild_from(const VerletList& outer, const Matrix3X<S>& positions) {
+    reference_ = positions;
+    const std::size_t total = outer.firsts_.size();
+    firsts_.resize(total);
+    seconds_.resize(total);
+    shift_codes_.resize(total);
+    const S* x = positions.data();
+    // Branch-free compaction: each pair is written, and kept by advancing the cursor.
+    std::size_t kept = 0;
+    const auto keep_range = [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const Index i = outer.firsts_[k];
+        const Index j = outer.seconds_[k];
+        const Vec3<S>& shift = shifts_[outer.shift_codes_[k]];
+        const S dx = x[3 * i] - x[3 * j] + shift[0];
+        const S dy = x[3 * i + 1] - x[3 * j + 1] + shift[1];
+        const S dz = x[3 * i + 2] - x[3 * j + 2] + shift[2];
+        firsts_[kept] = outer.firsts_[k];
+        seconds_[kept] = outer.seconds_[k];
+        shift_codes_[kept] = outer.shift_codes_[k];
+        kept += std::size_t(dx * dx + dy * dy + dz * dz < range2_);
+      }
+    };
+    keep_range(0, std::size_t(outer.unshifted_count_));
+    unshifted_count_ = Index(kept);
+    keep_range(std::size_t(outer.unshifted_count_), total);
+    firsts_.resize(kept);
+    seconds_.resize(kept);
+    shift_codes_.resize(kept);
+    ++builds_;
+  }
+
+  /// True when some sphere has moved more than half the skin since the last rebuild (the
+  /// displacement counts in full, periodic wrapping aside: positions are not folded between
+  /// rebuilds).
+  [[nodiscard]] bool needs_rebuild(const Matrix3X<S>& positions) const {
+    if (positions.cols() != reference_.cols()) return true;
+    const Index n = positions.cols();
+    const S* now = positions.data();
+    const S* then = reference_.data();
+    bool moved = false;
+    for (Index k = 0; k < n; ++k) {
+      const S dx = now[3 * k] - then[3 * k];
+      const S dy = now[3 * k + 1] - then[3 * k + 1];
+      const S dz = now[3 * k + 2] - then[3 * k + 2];
+      moved |= dx * dx + dy * dy + dz * dz > trigger2_;
+    }
+    return moved;
+  }
+
+  /// The positions of the last rebuild, and the squared displacement (skin/2)² beyond which a
+  /// sphere calls for a rebuild: for loops that check displacements as they move spheres.
+  [[nodiscard]] const Matrix3X<S>& reference_positions() const { return reference_; }
+  [[nodiscard]] S rebuild_trigger2() const { return trigger2_; }
+
+  /// Pairs [0, unshifted_count()) are seen through no periodic image (zero shift).
+  [[nodiscard]] Index unshifted_count() const { return unshifted_count_; }
+
+  /// Number of listed pairs.
+  [[nodiscard]] Index pair_count() const { return Index(firsts_.size()); }
+  /// Pair k is (firsts()[k], seconds()[k]), seen through the image `shift(shift_codes()[k])`.
+  [[nodiscard]] std::span<const std::int32_t> firsts() const { return firsts_; }
+  [[nodiscard]] std::span<const std::int32_t> seconds() const { return seconds_; }
+  [[nodiscard]] std::span<const std::uint8_t> shift_codes() const { return shift_codes_; }
+  /// The vector to add to r_i − r_j to get the listed image of the pair.
+  [[nodiscard]] const Vec3<S>& shift(std::uint8_t code) const { return shifts_[code]; }
+
+  /// Calls `f(i, j, d)` for every listed pair, d = r_i − r_j for the listed image.
+  template <class F>
+  void for_each_pair(const Matrix3X<S>& positions, F&& f) const {
+    for (std::size_t k = 0; k < firsts_.size(); ++k) {
+      const Index i = firsts_[k];
+      const Index j = seconds_[k];
+      f(i, j, Vec3<S>(positions.col(i) - positions.col(j) + shifts_[shift_codes_[k]]));
+    }
+  }
+
+  /// Number of rebuilds so far.
+  [[nodiscard]] Index builds() const { return builds_; }
+
+ private:
+  struct ShiftedPair {
+    std::int32_t i;
+    std::int32_t j;
+    std::uint8_t code;
+  };
+  static constexpr int unshifted_code = 13;  // image (0, 0, 0)
+
+  static S checked_range(S cutoff, S skin) {
+    require_positive("cutoff", cutoff);
+    require_in_range("skin", skin, S(0), std::numeric_limits<S>::max(), "[0, inf)");
+    return cutoff + skin;
+  }
+
+  CellGrid<S> grid_;
+  S range2_;
+  S trigger2_;
+  Vec3<S> lengths_;
+  std::array<bool, 3> periodic_;
+  std::array<Vec3<S>, 27> shifts_{};
+  Matrix3X<S> reference_;
+  std::vector<std::int32_t> firsts_;
+  std::vector<std::int32_t> seconds_;
+  std::vector<std::uint8_t> shift_codes_;
+  std::vector<ShiftedPair> shifted_;
+  Index unshifted_count_ = 0;
+  Index builds_ = 0;
+};
+
+}  // namespace granlayer

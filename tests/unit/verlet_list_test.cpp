@@ -1,0 +1,99 @@
+// The soft engine's Verlet list against an O(N²) search, around the cell-size and periodic
+// boundaries, and its near list filtered from it.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <set>
+#include <utility>
+
+#include "granlayer/core/random.hpp"
+#include "granlayer/geometry/slab.hpp"
+#include "granlayer/neighbor/verlet_list.hpp"
+
+using namespace granlayer;
+
+namespace {
+
+using PairSet = std::set<std::pair<Index, Index>>;
+
+PairSet brute_force(const Slab<>& slab, const Matrix3X<double>& r, double range) {
+  PairSet pairs;
+  for (Index i = 0; i < r.cols(); ++i) {
+    for (Index j = i + 1; j < r.cols(); ++j) {
+      if (slab.minimum_image((r.col(i) - r.col(j)).eval()).norm() < range) pairs.insert({i, j});
+    }
+  }
+  return pairs;
+}
+
+// The listed pairs, each with its separation checked against the nearest image.
+PairSet listed(const VerletList<>& list, const Slab<>& slab, const Matrix3X<double>& r) {
+  PairSet pairs;
+  list.for_each_pair(r, [&](Index i, Index j, const Vec3<double>& d) {
+    const Vec3<double> nearest = slab.minimum_image((r.col(i) - r.col(j)).eval());
+    CHECK((d - nearest).norm() < 1e-12);
+    const auto key = std::minmax(i, j);
+    CHECK(pairs.insert({key.first, key.second}).second);  // never listed twice
+  });
+  return pairs;
+}
+
+Matrix3X<double> scatter(const Slab<>& slab, Index n, Random& random) {
+  Matrix3X<double> r(3, n);
+  for (Index i = 0; i < n; ++i) {
+    r.col(i) << random.uniform(0, slab.lx), random.uniform(0, slab.ly),
+        random.uniform(slab.z_min(), slab.z_max());
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("The Verlet list holds exactly the pairs within cutoff + skin") {
+  Random random(5);
+  // Sides from just above two cells of the range (the least the grid allows) to many cells.
+  for (const double skin : {0.0, 0.2, 0.5}) {
+    for (const double side : {2.01 * (1 + skin), 3.3 * (1 + skin), 7.0, 12.0}) {
+      const Slab<> slab{.lx = side, .ly = side * 1.1, .height = 1.75};
+      const Index n = Index(side * side * 1.1);
+      const Matrix3X<double> r = scatter(slab, n, random);
+      VerletList<> list(slab, 1.0, skin);
+      list.rebuild(r);
+      CHECK(listed(list, slab, r) == brute_force(slab, r, 1.0 + skin));
+      CHECK(list.pair_count() == Index(brute_force(slab, r, 1.0 + skin).size()));
+    }
+  }
+}
+
+TEST_CASE("The near list filtered from the Verlet list equals a direct search") {
+  Random random(8);
+  const Slab<> slab{.lx = 9.0, .ly = 9.0, .height = 1.75};
+  Matrix3X<double> r = scatter(slab, 120, random);
+  VerletList<> outer(slab, 1.0, 0.5);
+  VerletList<> near(slab, 1.0, 0.1);
+  outer.rebuild(r);
+  // Move every sphere a little (less than half the outer skin), across the periodic edges too.
+  for (Index i = 0; i < r.cols(); ++i) {
+    r.col(i) += Vec3<double>(random.uniform(-0.2, 0.2), random.uniform(-0.2, 0.2), 0.0) * 0.6;
+  }
+  CHECK_FALSE(outer.needs_rebuild(r));
+  near.rebuild_from(outer, r);
+  CHECK(listed(near, slab, r) == brute_force(slab, r, 1.1));
+  // The unshifted pairs come first and need no periodic image.
+  for (Index k = 0; k < near.unshifted_count(); ++k) {
+    const Vec3<double> d = r.col(near.firsts()[std::size_t(k)]) - r.col(near.seconds()[std::size_t(k)]);
+    CHECK(d.head<2>().cwiseAbs().maxCoeff() < slab.lx / 2);
+  }
+}
+
+TEST_CASE("The list asks for a rebuild once a sphere has moved half the skin") {
+  const Slab<> slab{.lx = 6.0, .ly = 6.0, .height = 1.75};
+  Matrix3X<double> r(3, 2);
+  r << 1.0, 3.0, 1.0, 1.0, 0.875, 0.875;
+  VerletList<> list(slab, 1.0, 0.4);
+  list.rebuild(r);
+  r(0, 0) += 0.199;
+  CHECK_FALSE(list.needs_rebuild(r));
+  r(0, 0) += 0.002;
+  CHECK(list.needs_rebuild(r));
+}
