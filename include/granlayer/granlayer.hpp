@@ -21,14 +21,19 @@
 #include "granlayer/neighbor/cell_grid.hpp"
 #include "granlayer/neighbor/concepts.hpp"
 #include "granlayer/neighbor/pairs_within.hpp"
+#include "granlayer/neighbor/verlet_list.hpp"
 
 #include "granlayer/collision/concepts.hpp"
 #include "granlayer/collision/hard_sphere.hpp"
+#include "granlayer/collision/restitution.hpp"
+#include "granlayer/collision/spring_dashpot.hpp"
 
 #include "granlayer/forcing/concepts.hpp"
+#include "granlayer/forcing/gravity.hpp"
 #include "granlayer/forcing/hot_wall.hpp"
 #include "granlayer/forcing/none.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
+#include "granlayer/forcing/vibrated_plates.hpp"
 
 #include "granlayer/dissipation/concepts.hpp"
 #include "granlayer/dissipation/global_sink.hpp"
@@ -40,6 +45,7 @@
 #include "granlayer/engine/free_flight.hpp"
 #include "granlayer/engine/neighbor_scheme.hpp"
 #include "granlayer/engine/shell_lists.hpp"
+#include "granlayer/engine/time_stepped.hpp"
 
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/random_placement.hpp"
@@ -47,6 +53,9 @@
 
 #include "granlayer/observe/block_average.hpp"
 #include "granlayer/observe/collisional_pressure.hpp"
+#include "granlayer/observe/energy_input.hpp"
+#include "granlayer/observe/layer_fields.hpp"
 #include "granlayer/observe/psi8.hpp"
 #include "granlayer/observe/temperature.hpp"
 #include "granlayer/observe/velocity_distribution.hpp"
+#include "granlayer/observe/xy_bins.hpp"
