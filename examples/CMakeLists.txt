@@ -1,7 +1,7 @@
 # Example programs: each is a narrated tutorial and is also run as a test.
 function(granlayer_example name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE granlayer::granlayer granlayer_warnings)
+  target_link_libraries(${name} PRIVATE granlayer::granlayer granlayer_warnings granlayer_threads)
   if(GRANLAYER_BUILD_TESTS)
     add_test(NAME example.${name} COMMAND ${name} ${ARGN})
     set_tests_properties(example.${name} PROPERTIES LABELS example)
@@ -9,6 +9,7 @@ function(granlayer_example name source)
 endfunction()
 
 granlayer_example(granlayer-demo 01_place_and_measure.cpp)
+granlayer_example(granlayer-tutorial-02 02_soft_time_step.cpp --quick)
 
 # Runners: command-line programs installed with the library. Their options are parsed by CLI11
 # (Debian libcli11-dev), which only the runners need.
@@ -16,6 +17,10 @@ find_package(CLI11 2.1 REQUIRED)
 add_executable(granlayer-hard granlayer_hard.cpp)
 target_link_libraries(granlayer-hard PRIVATE granlayer::granlayer granlayer_warnings CLI11::CLI11)
 install(TARGETS granlayer-hard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(granlayer-soft granlayer_soft.cpp)
+target_link_libraries(granlayer-soft PRIVATE granlayer::granlayer granlayer_warnings granlayer_threads
+  CLI11::CLI11)
+install(TARGETS granlayer-soft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(GRANLAYER_BUILD_TESTS)
   add_test(NAME runner.hard.slab COMMAND granlayer-hard --n 300 --density 0.7 --collisions 20000 --json)
   add_test(NAME runner.hard.periodic
@@ -59,4 +64,64 @@ if(GRANLAYER_BUILD_TESTS)
     runner.hard.hot_wall_sink runner.hard.refuses_forcing_without_dissipation
     runner.hard.refuses_sink_without_forcing runner.hard.refuses_hot_wall_without_plates
     PROPERTIES LABELS runner)
+endif()
+
+# granlayer-soft: short runs of the vibrated layer (150 spheres, a few hundred steps each).
+if(GRANLAYER_BUILD_TESTS)
+  set(soft_small --n 150 --l 16 --time 0.02 --settle 0.01)
+  # The plates' work changes sign within a period: its mean is positive once the start's
+  # transient is over (settle 6 periods, average 3 whole ones).
+  add_test(NAME runner.soft.vibrated
+    COMMAND granlayer-soft --n 150 --l 16 --settle 0.1 --time 0.05 --json)
+  set_tests_properties(runner.soft.vibrated PROPERTIES PASS_REGULAR_EXPRESSION "\"power_in\": [0-9]")
+  add_test(NAME runner.soft.summary COMMAND granlayer-soft ${soft_small})
+  set_tests_properties(runner.soft.summary PROPERTIES PASS_REGULAR_EXPRESSION "power in = -?[0-9][^\n]*\nplate drive = [0-9]")
+  # Still plates without gravity (StillPlates, NoGravity): the plates supply nothing, and their
+  # dashpots can only take energy away.
+  add_test(NAME runner.soft.still COMMAND granlayer-soft ${soft_small} --gravity 0 --amplitude 0 --json)
+  set_tests_properties(runner.soft.still PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"power_in\": (0|-[0-9])[^}]*\"power_drive\": 0,")
+  # --fields: the CSV is written (after a stale one is removed) and no FILE.tmp is left behind.
+  set(soft_fields ${CMAKE_CURRENT_BINARY_DIR}/soft_fields.csv)
+  add_test(NAME runner.soft.fields_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${soft_fields})
+  add_test(NAME runner.soft.fields COMMAND granlayer-soft ${soft_small} --bin 1 --fields ${soft_fields})
+  add_test(NAME runner.soft.fields_csv COMMAND ${CMAKE_COMMAND} -E cat ${soft_fields})
+  add_test(NAME runner.soft.fields_no_tmp COMMAND ${CMAKE_COMMAND} -E cat ${soft_fields}.tmp)
+  set_tests_properties(runner.soft.fields_clean PROPERTIES FIXTURES_SETUP soft_fields_clean)
+  set_tests_properties(runner.soft.fields PROPERTIES
+    FIXTURES_REQUIRED soft_fields_clean FIXTURES_SETUP soft_fields)
+  set_tests_properties(runner.soft.fields_csv PROPERTIES FIXTURES_REQUIRED soft_fields
+    PASS_REGULAR_EXPRESSION "x,y,number_density,temperature_horizontal,psi8,power_in\n[0-9][^\n]*,[-0-9.e+]+\n")
+  set_tests_properties(runner.soft.fields_no_tmp PROPERTIES FIXTURES_REQUIRED soft_fields WILL_FAIL TRUE)
+  set(soft_tests runner.soft.vibrated runner.soft.summary runner.soft.still
+    runner.soft.fields_clean runner.soft.fields runner.soft.fields_csv runner.soft.fields_no_tmp)
+  if(OpenMP_CXX_FOUND)
+    add_test(NAME runner.soft.threads COMMAND granlayer-soft ${soft_small} --threads 2 --json)
+    # The engine opens a parallel region every step; with libgomp's default spin-waiting a
+    # busy machine (other tests on every core) turns this 0.05 s run into several seconds.
+    set_tests_properties(runner.soft.threads PROPERTIES PASS_REGULAR_EXPRESSION "\"threads\": 2,"
+      ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+    list(APPEND soft_tests runner.soft.threads)
+  endif()
+  # Each refusal twice: the message names the flag, and the exit code is nonzero (a
+  # PASS_REGULAR_EXPRESSION test ignores the exit code, and WILL_FAIL would invert the match).
+  function(granlayer_soft_refusal name regex)
+    # The small scene too, so a refusal that fails to happen still ends quickly.
+    add_test(NAME runner.soft.refuses_${name} COMMAND granlayer-soft ${soft_small} ${ARGN})
+    add_test(NAME runner.soft.refuses_${name}.exit COMMAND granlayer-soft ${soft_small} ${ARGN})
+    set_tests_properties(runner.soft.refuses_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+    set_tests_properties(runner.soft.refuses_${name}.exit PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(runner.soft.refuses_${name} runner.soft.refuses_${name}.exit PROPERTIES
+      LABELS runner)
+  endfunction()
+  granlayer_soft_refusal(one_step_per_contact "--steps-per-contact: value 1 is outside \\[2, "
+    --steps-per-contact 1)
+  granlayer_soft_refusal(gamma_and_amplitude "--gamma-accel excludes --amplitude|--amplitude excludes --gamma-accel"
+    --gamma-accel 3 --amplitude 1e-4)
+  granlayer_soft_refusal(restitution_and_young "--restitution excludes --young|--young excludes --restitution"
+    --restitution 0.9 --young 1e7)
+  granlayer_soft_refusal(gamma_without_gravity "--gamma-accel .*--gravity 0" --gravity 0)
+  granlayer_soft_refusal(overdamped "--gamma-n: .*overdamps" --gamma-n 5000)
+  granlayer_soft_refusal(unknown_flag "frobnicate" --frobnicate)
+  set_tests_properties(${soft_tests} PROPERTIES LABELS runner)
 endif()

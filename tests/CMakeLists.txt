@@ -7,7 +7,8 @@ function(granlayer_test_executable name label)
   target_link_libraries(${name} PRIVATE granlayer::granlayer granlayer_warnings granlayer_threads
     Catch2::Catch2WithMain)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  catch_discover_tests(${name} PROPERTIES LABELS ${label})
+  # Threads that wait by spinning starve each other when tests run side by side on few cores.
+  catch_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endfunction()
 
 file(GLOB unit_sources CONFIGURE_DEPENDS unit/*.cpp)

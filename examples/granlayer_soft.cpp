@@ -1,0 +1,620 @@
+// granlayer-soft: runs the soft-sphere (spring-dashpot, DEM) vibrated layer and reports what it
+// measured.
+//
+//   granlayer-soft --n 2000 --l 44 --gamma-accel 3 --time 1 --json
+//
+// Units: SI, as in the reference paper (lengths in metres, times in seconds). Box side and plate
+// gap are given in sphere diameters σ (--l, --gap) and converted. The contact parameters are per
+// unit sphere mass (Y in 1/s², γ in 1/s); the sphere mass m = ρ_material π σ³ / 6 only converts
+// the engine's powers per unit mass into watts.
+//
+// The spheres start on the layered lattice (lattice_placement), at rest in spin, with thermal
+// velocities of T/m = 1e-4 m²/s². The run settles for --settle seconds, then the energy accounts
+// restart and the averages cover the next --time seconds. Every --sample-every seconds a
+// snapshot gives the horizontal and vertical temperatures (centre-of-mass velocity removed) and
+// Ψ8; with --fields, the snapshots are also binned into x–y maps and the plates' work is
+// recorded per bin (PlateWorkMap), otherwise only in total (PlateWorkTotals).
+//
+// Reported powers, over the averaging window:
+//   power_in           the work the plates' contact forces do on the spheres, (F·v + τ·ω), per
+//                      second, both plates, in W: the energy the layer receives. With still
+//                      plates this is ≤ 0 (the plates' dashpots only take energy away);
+//   power_in_per_mass  power_in / m (W per kg of one sphere's mass: the engine's own number);
+//   power_drive        the work of the plates' motion, F·v_plate, per second (W): power_in plus
+//                      what the plate contacts dissipate and store; exactly 0 for still plates;
+//   power_dissipated_pairs, power_dissipated_plates
+//                      what the dashpots dissipate in sphere–sphere and in sphere–plate
+//                      contacts (W). In a steady state power_in balances the first and
+//                      power_drive both; both balances close to O(dt).
+// The plates' work changes sign within a period, so choose --time a whole number of periods
+// (the defaults are 60 and 12 periods at 60 Hz) and --settle past the start's transient.
+//
+// Gravity 0 instantiates the NoGravity policy and an amplitude of 0 the StillPlates policy, so a
+// scene without them computes neither. Γ is relative to g, so --gravity 0 needs --amplitude.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <granlayer/collision/restitution.hpp>
+#include <granlayer/collision/spring_dashpot.hpp>
+#include <granlayer/core/random.hpp>
+#include <granlayer/engine/time_stepped.hpp>
+#include <granlayer/forcing/gravity.hpp>
+#include <granlayer/forcing/vibrated_plates.hpp>
+#include <granlayer/geometry/density.hpp>
+#include <granlayer/init/lattice_placement.hpp>
+#include <granlayer/init/velocities.hpp>
+#include <granlayer/observe/energy_input.hpp>
+#include <granlayer/observe/layer_fields.hpp>
+#include <granlayer/observe/psi8.hpp>
+#include <granlayer/observe/temperature.hpp>
+#include <granlayer/observe/xy_bins.hpp>
+
+using namespace granlayer;
+
+namespace {
+
+/// The paper's vibrated layer (rough spheres, spring-dashpot contacts) with the three parts the
+/// command line chooses.
+template <class BodyForce, class Plates, class Probe>
+struct Layer : SoftSpherePolicies<> {
+  using body_force = BodyForce;
+  using plates = Plates;
+  using probe = Probe;
+};
+
+/// T/m of the starting velocities (m²/s²): a slow gas the plates heat within a few periods.
+constexpr double initial_temperature = 1e-4;
+
+struct Scene {
+  long n = 2000;
+  double l = 44;                   // box side (σ)
+  double gap = 1.75;               // plate gap H (σ)
+  double diameter = 1.19063e-3;    // σ (m)
+  double frequency = 60;           // ν (Hz)
+  double gamma_accel = 3.0;        // Γ = A (2πν)² / g
+  std::optional<double> amplitude; // A (m); excludes --gamma-accel
+  double gravity = 9.80;           // g (m/s²); 0: no gravity at all
+  std::optional<double> young, gamma_n;  // default: the paper's 1e7 s⁻², 200 s⁻¹
+  double gamma_s = 200;
+  std::optional<double> wall_young, wall_gamma_n, wall_gamma_s;  // default: the sphere values
+  std::optional<double> restitution, contact_time;  // sphere–sphere e and t_c (s)
+  double steps_per_contact = TimeStepOptions<>{}.steps_per_contact;
+  double skin = TimeStepOptions<>{}.skin;
+  double time = 1.0;               // averaging (s)
+  double settle = 0.5;             // before averaging (s)
+  double sample_every = 0.01;      // between snapshots (s)
+  std::uint64_t seed = 1;
+  int threads = 1;
+  double material_density = 7800;  // kg/m³
+  double bin = 0.25;               // map bin size (σ)
+  std::optional<std::string> fields;
+  bool json = false;
+};
+
+/// What the command line leads to, before anything runs.
+struct Setup {
+  Slab<> slab;
+  SpringDashpot<> contacts;
+  double amplitude = 0;  // m
+  double mass = 0;       // kg
+};
+
+/// One bin of the --fields maps.
+struct FieldRow {
+  double x, y, number_density, temperature_horizontal, psi8, power_in;
+};
+
+struct Results {
+  Index n = 0;
+  Index settle_steps = 0, steps = 0;
+  double dt = 0, sim_time = 0;
+  double wall_seconds = 0, wall_seconds_stepping = 0, wall_seconds_total = 0;
+  int threads = 1;
+  Index samples = 0;
+  double temperature_horizontal = 0, temperature_vertical = 0;
+  double power_in = 0, power_in_bottom = 0, power_in_lid = 0, power_drive = 0,
+         power_dissipated_pairs = 0, power_dissipated_plates = 0;  // W
+  double psi8 = 0, psi8_local = 0;
+  Index bins_x = 0, bins_y = 0;
+  std::vector<FieldRow> fields;
+};
+
+// The contact law the flags describe: (Y, γ_n) directly or from (e, t_c), either one missing
+// taken from the paper's sphere–sphere contact; the wall values default to the sphere's.
+SpringDashpot<> contacts_of(const Scene& scene) {
+  const SpringDashpot<> paper = SpringDashpot<>::paper();
+  NormalContact<> sphere{.young = scene.young.value_or(paper.sphere.young),
+                         .damping = scene.gamma_n.value_or(paper.sphere.damping)};
+  if (scene.restitution || scene.contact_time) {
+    sphere = contact_from_restitution(
+        scene.restitution.value_or(restitution(paper.sphere, ContactPartner::sphere)),
+        scene.contact_time.value_or(granlayer::contact_time(paper.sphere, ContactPartner::sphere)),
+        ContactPartner::sphere);
+  }
+  SpringDashpot<> law{.sphere = sphere, .shear = scene.gamma_s,
+                      .plate = {.young = scene.wall_young.value_or(sphere.young),
+                                .damping = scene.wall_gamma_n.value_or(sphere.damping)},
+                      .plate_shear = scene.wall_gamma_s.value_or(scene.gamma_s)};
+  law.validate();
+  return law;
+}
+
+// Contradictory settings are refused before anything runs.
+Setup setup_of(const Scene& scene) {
+  if (!scene.amplitude && scene.gravity == 0 && scene.gamma_accel != 0) {
+    throw ParameterError("gamma-accel", "granlayer-soft: --gamma-accel is the plate acceleration "
+                                        "in units of g and means nothing with --gravity 0; "
+                                        "give the plates' --amplitude (m) instead");
+  }
+  if (scene.bin > scene.l) {
+    throw ParameterError("bin", "granlayer-soft: --bin: value " + detail::format_value(scene.bin) +
+                                    " is outside (0, " + detail::format_value(scene.l) +
+                                    "] (at most the box side --l)");
+  }
+  Setup setup;
+  const double sigma = scene.diameter;
+  setup.slab = {.lx = scene.l * sigma, .ly = scene.l * sigma, .height = scene.gap * sigma,
+                .diameter = sigma};
+  setup.slab.validate();
+  setup.contacts = contacts_of(scene);
+  if (scene.amplitude) {
+    setup.amplitude = *scene.amplitude;
+  } else if (scene.gamma_accel > 0) {
+    setup.amplitude =
+        VibratedPlates<>::from_acceleration(scene.gamma_accel, scene.frequency, scene.gravity)
+            .amplitude;
+  }
+  setup.mass = scene.material_density * std::numbers::pi * sigma * sigma * sigma / 6;
+  return setup;
+}
+
+template <class BodyForce>
+BodyForce make_gravity(const Scene& scene) {
+  if constexpr (std::is_same_v<BodyForce, NoGravity>) {
+    return {};
+  } else {
+    return {.acceleration = scene.gravity};
+  }
+}
+
+template <class Plates>
+Plates make_plates(const Scene& scene, const Setup& setup) {
+  if constexpr (std::is_same_v<Plates, StillPlates<>>) {
+    return {};
+  } else {
+    return {.amplitude = setup.amplitude, .frequency = scene.frequency};
+  }
+}
+
+template <class Probe>
+Probe make_probe(const Scene& scene, const Setup& setup) {
+  if constexpr (std::is_same_v<Probe, PlateWorkMap<>>) {
+    return PlateWorkMap<>(XYBins<>(setup.slab.lx, setup.slab.ly, scene.bin * setup.slab.diameter));
+  } else {
+    return {};
+  }
+}
+
+template <class Probe>
+const PlateWorkTotals<>& totals_of(const Probe& probe) {
+  if constexpr (std::is_same_v<Probe, PlateWorkMap<>>) {
+    return probe.totals();
+  } else {
+    return probe;
+  }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <class Policies>
+Results run(const Scene& scene, const Setup& setup) {
+  using Probe = typename Policies::probe;
+  constexpr bool mapping = std::is_same_v<Probe, PlateWorkMap<>>;
+  const auto clock_start = std::chrono::steady_clock::now();
+
+  const Index n = Index(scene.n);
+  Random random(scene.seed);
+  RoughSphereStore<> store(n);
+  store.positions() = lattice_placement(setup.slab, n, random);
+  thermal_velocities(store.velocities(), initial_temperature, random);
+  TimeSteppedEngine<Policies> engine(
+      std::move(store), setup.slab, setup.contacts,
+      {.steps_per_contact = scene.steps_per_contact, .skin = scene.skin, .threads = scene.threads},
+      make_plates<typename Policies::plates>(scene, setup),
+      make_gravity<typename Policies::body_force>(scene), make_probe<Probe>(scene, setup));
+
+  engine.run_for(scene.settle);
+  const Index settle_steps = engine.steps();
+  engine.reset_energy_accounts();
+
+  Psi8Meter<Slab<>> psi8(setup.slab);
+  std::optional<LayerFields<>> fields;
+  if constexpr (mapping) fields.emplace(engine.probe().bins());
+  // The window's steps split evenly into snapshots about --sample-every apart, the last one at
+  // the end of the window.
+  const Index total = Index(std::ceil(scene.time / engine.dt() - 1e-9));
+  const Index snapshots = std::max<Index>(
+      1, Index(std::llround(std::min(scene.time / scene.sample_every, double(total)))));
+  double sum_th = 0, sum_tv = 0, sum_psi8 = 0, sum_psi8_local = 0, stepping = 0;
+  Index samples = 0;
+  const auto averaging_start = std::chrono::steady_clock::now();
+  for (Index k = 1, done = 0; k <= snapshots; ++k) {
+    const Index next = total * k / snapshots;
+    const auto chunk_start = std::chrono::steady_clock::now();
+    engine.run(next - done);
+    stepping += seconds_since(chunk_start);
+    done = next;
+    const auto& particles = engine.particles();
+    const Temperature t = granular_temperature(particles.velocities());
+    const Psi8 order = psi8.measure(particles.positions());
+    sum_th += t.horizontal;
+    sum_tv += t.vertical;
+    sum_psi8 += order.global;
+    sum_psi8_local += order.mean_magnitude;
+    if (fields) fields->sample(particles.positions(), particles.velocities(), psi8.per_particle());
+    ++samples;
+  }
+
+  Results out;
+  out.wall_seconds = seconds_since(averaging_start);
+  out.wall_seconds_stepping = stepping;
+  out.wall_seconds_total = seconds_since(clock_start);
+  out.n = n;
+  out.settle_steps = settle_steps;
+  out.steps = engine.steps() - settle_steps;
+  out.dt = engine.dt();
+  out.sim_time = engine.time();
+  out.threads = engine.threads();
+  out.samples = samples;
+  if (samples > 0) {
+    out.temperature_horizontal = sum_th / double(samples);
+    out.temperature_vertical = sum_tv / double(samples);
+    out.psi8 = sum_psi8 / double(samples);
+    out.psi8_local = sum_psi8_local / double(samples);
+  }
+  const PlateWorkTotals<>& totals = totals_of(engine.probe());
+  const double elapsed = totals.elapsed();
+  if (elapsed > 0) {
+    const auto& accounts = engine.energy_accounts();
+    const double watts = setup.mass / elapsed;  // (work per unit mass) → W
+    out.power_in_bottom = totals.work(0) * watts;
+    out.power_in_lid = totals.work(1) * watts;
+    out.power_in = out.power_in_bottom + out.power_in_lid;
+    out.power_drive = accounts.drive_work * watts;
+    out.power_dissipated_pairs =
+        (accounts.dissipated_pair_normal + accounts.dissipated_pair_tangential) * watts;
+    out.power_dissipated_plates =
+        (accounts.dissipated_plate_normal + accounts.dissipated_plate_tangential) * watts;
+  }
+  if constexpr (mapping) {
+    const XYBins<>& bins = engine.probe().bins();
+    out.bins_x = bins.nx();
+    out.bins_y = bins.ny();
+    out.fields.reserve(std::size_t(bins.count()));
+    for (Index bin = 0; bin < bins.count(); ++bin) {
+      const Vec2<double> c = bins.center(bin);
+      out.fields.push_back({c.x(), c.y(), fields->number_density(bin),
+                            fields->temperature_horizontal(bin), fields->order(bin),
+                            engine.probe().power_per_area(bin) * setup.mass});
+    }
+  }
+  return out;
+}
+
+template <class BodyForce, class Plates>
+Results with_probe(const Scene& scene, const Setup& setup) {
+  if (scene.fields) return run<Layer<BodyForce, Plates, PlateWorkMap<>>>(scene, setup);
+  return run<Layer<BodyForce, Plates, PlateWorkTotals<>>>(scene, setup);
+}
+
+template <class BodyForce>
+Results with_plates(const Scene& scene, const Setup& setup) {
+  if (setup.amplitude > 0) return with_probe<BodyForce, VibratedPlates<>>(scene, setup);
+  return with_probe<BodyForce, StillPlates<>>(scene, setup);
+}
+
+Results dispatch(const Scene& scene, const Setup& setup) {
+  if (scene.gravity > 0) return with_plates<Gravity<>>(scene, setup);
+  return with_plates<NoGravity>(scene, setup);
+}
+
+// A path given to --fields must be writable before an hour-long run starts.
+void check_writable(const std::string& path) {
+  if (std::filesystem::is_directory(path)) {
+    throw ParameterError("fields", "granlayer-soft: --fields: " + path + " is a directory");
+  }
+  const std::string temporary = path + ".tmp";
+  std::FILE* probe = std::fopen(temporary.c_str(), "w");
+  if (probe == nullptr) {
+    throw ParameterError("fields", "granlayer-soft: --fields: cannot write " + temporary + ": " +
+                                       std::strerror(errno));
+  }
+  std::fclose(probe);
+  std::remove(temporary.c_str());
+}
+
+// Written to FILE.tmp and renamed: FILE is complete or untouched.
+void write_fields(const std::string& path, const std::vector<FieldRow>& rows) {
+  const std::string temporary = path + ".tmp";
+  std::FILE* out = std::fopen(temporary.c_str(), "w");
+  if (out == nullptr) {
+    throw RuntimeError("granlayer-soft: --fields: cannot write " + temporary + ": " +
+                       std::strerror(errno));
+  }
+  // Bins no sphere visited have no temperature or order: "nan", which CSV readers parse.
+  const auto value = [](double x) {
+    char text[32];
+    if (std::isnan(x)) return std::string("nan");
+    std::snprintf(text, sizeof text, "%.10g", x);
+    return std::string(text);
+  };
+  bool ok = std::fputs("x,y,number_density,temperature_horizontal,psi8,power_in\n", out) >= 0;
+  for (const FieldRow& row : rows) {
+    if (!ok) break;
+    ok = std::fprintf(out, "%s,%s,%s,%s,%s,%s\n", value(row.x).c_str(), value(row.y).c_str(),
+                      value(row.number_density).c_str(),
+                      value(row.temperature_horizontal).c_str(), value(row.psi8).c_str(),
+                      value(row.power_in).c_str()) > 0;
+  }
+  ok = std::fclose(out) == 0 && ok;
+  if (!ok || std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary.c_str());
+    throw RuntimeError("granlayer-soft: --fields: writing " + path + " failed: " + reason);
+  }
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+void print(const Results& r, const Scene& scene, const Setup& setup, bool json) {
+  const SpringDashpot<>& law = setup.contacts;
+  const double e = restitution(law.sphere, ContactPartner::sphere);
+  const double e_wall = restitution(law.plate, ContactPartner::plate);
+  const double tc = contact_time(law.sphere, ContactPartner::sphere);
+  const double tc_wall = contact_time(law.plate, ContactPartner::plate);
+  const double rate =
+      r.wall_seconds_stepping > 0 ? double(r.n) * double(r.steps) / r.wall_seconds_stepping : 0;
+  const double density = density_of(setup.slab, r.n);
+  const double omega = 2 * std::numbers::pi * scene.frequency;
+  // Γ of the plates actually run; undefined without gravity.
+  const std::string gamma_accel =
+      scene.gravity > 0 ? detail::format_value(setup.amplitude * omega * omega / scene.gravity)
+                        : std::string("null");
+  if (json) {
+    std::printf(
+        "{\"n\": %td, \"l\": %.10g, \"gap\": %.10g, \"diameter\": %.10g, \"lx\": %.10g, "
+        "\"height\": %.10g, \"density\": %.10g, \"frequency\": %.10g, \"amplitude\": %.10g, "
+        "\"gamma_accel\": %s, \"gravity\": %.10g, \"young\": %.10g, \"gamma_n\": %.10g, "
+        "\"gamma_s\": %.10g, \"wall_young\": %.10g, \"wall_gamma_n\": %.10g, "
+        "\"wall_gamma_s\": %.10g, \"restitution\": %.10g, \"wall_restitution\": %.10g, "
+        "\"contact_time\": %.10g, \"wall_contact_time\": %.10g, \"steps_per_contact\": %.10g, "
+        "\"skin\": %.10g, \"dt\": %.10g, \"settle\": %.10g, \"time\": %.10g, "
+        "\"sample_every\": %.10g, \"samples\": %td, \"seed\": %llu, \"threads\": %d, "
+        "\"material_density\": %.10g, \"sphere_mass\": %.10g, \"settle_steps\": %td, "
+        "\"steps\": %td, \"sim_time\": %.10g, \"wall_seconds\": %.6g, "
+        "\"wall_seconds_stepping\": %.6g, \"wall_seconds_total\": %.6g, "
+        "\"particle_steps_per_second\": %.6g, \"temperature_horizontal\": %.10g, "
+        "\"temperature_vertical\": %.10g, \"power_in\": %.10g, \"power_in_per_mass\": %.10g, "
+        "\"power_in_bottom\": %.10g, \"power_in_lid\": %.10g, \"power_drive\": %.10g, "
+        "\"power_dissipated_pairs\": %.10g, \"power_dissipated_plates\": %.10g, "
+        "\"psi8\": %.10g, \"psi8_local\": %.10g, "
+        "\"fields\": %s, \"bin\": %.10g, \"bins\": [%td, %td]}\n",
+        r.n, scene.l, scene.gap, scene.diameter, setup.slab.lx, setup.slab.height, density,
+        scene.frequency, setup.amplitude, gamma_accel.c_str(), scene.gravity, law.sphere.young,
+        law.sphere.damping, law.shear, law.plate.young, law.plate.damping, law.plate_shear, e,
+        e_wall, tc, tc_wall, scene.steps_per_contact, scene.skin, r.dt, scene.settle, scene.time,
+        scene.sample_every, r.samples, static_cast<unsigned long long>(scene.seed), r.threads,
+        scene.material_density, setup.mass, r.settle_steps, r.steps, r.sim_time, r.wall_seconds,
+        r.wall_seconds_stepping, r.wall_seconds_total, rate, r.temperature_horizontal,
+        r.temperature_vertical, r.power_in, r.power_in / setup.mass, r.power_in_bottom,
+        r.power_in_lid, r.power_drive, r.power_dissipated_pairs, r.power_dissipated_plates,
+        r.psi8, r.psi8_local,
+        scene.fields ? json_string(*scene.fields).c_str() : "null", scene.bin, r.bins_x,
+        r.bins_y);
+    return;
+  }
+  std::printf("N = %td spheres, L = %.4g sigma, H = %.4g sigma, sigma = %.6g m (rho = %.4f)\n",
+              r.n, scene.l, scene.gap, scene.diameter, density);
+  std::printf("plates: %.4g Hz, A = %.4g m (Gamma = %s), g = %.4g m/s^2\n", scene.frequency,
+              setup.amplitude, gamma_accel.c_str(), scene.gravity);
+  std::printf("contacts: e = %.4f (wall %.4f), t_c = %.4g s (wall %.4g s); dt = %.4g s\n", e,
+              e_wall, tc, tc_wall, r.dt);
+  std::printf("averaged %.4g s after %.4g s: %td steps in %.3f s (%.3f M particle-steps/s, "
+              "%d thread%s), %.3f s in all\n",
+              scene.time, scene.settle, r.steps, r.wall_seconds, rate / 1e6, r.threads,
+              r.threads == 1 ? "" : "s", r.wall_seconds_total);
+  std::printf("T horizontal = %.6g m^2/s^2, vertical = %.6g m^2/s^2 (%td snapshots)\n",
+              r.temperature_horizontal, r.temperature_vertical, r.samples);
+  std::printf("power in = %.6g W (%.6g W/kg; bottom %.6g, lid %.6g); dissipated in pairs "
+              "%.6g W\n",
+              r.power_in, r.power_in / setup.mass, r.power_in_bottom, r.power_in_lid,
+              r.power_dissipated_pairs);
+  std::printf("plate drive = %.6g W; dissipated at the plates %.6g W\n", r.power_drive,
+              r.power_dissipated_plates);
+  std::printf("Psi8 = %.4f, <|psi8_i|> = %.4f\n", r.psi8, r.psi8_local);
+  if (scene.fields) {
+    std::printf("fields: %s (%td x %td bins)\n", scene.fields->c_str(), r.bins_x, r.bins_y);
+  }
+}
+
+// A value in an interval, with a message that names it (CLI11's Range prints its bounds to six
+// decimals, so a lower bound of 1e-9 would read as 0). `open_low`: the lower bound is excluded.
+CLI::Validator within(double lo, double hi, bool open_low = false) {
+  const std::string range = std::string(open_low ? "(" : "[") + detail::format_value(lo) + ", " +
+                            detail::format_value(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, open_low, range](std::string& text) -> std::string {
+        double value = 0;
+        try {
+          value = std::stod(text);
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+        if (!((open_low ? value > lo : value >= lo) && value <= hi)) {
+          return "value " + text + " is outside " + range;
+        }
+        return {};
+      },
+      range);
+}
+
+// A value in the half-open interval (0, hi].
+CLI::Validator above_zero_up_to(double hi) { return within(0, hi, /*open_low=*/true); }
+
+// The library names its parameters as its fields are named; the user knows the flags.
+std::string flag_of(const std::string& parameter) {
+  static const std::map<std::string, std::string> flags = {
+      {"n", "--n"}, {"density", "--n, --l"}, {"lx", "--l"}, {"ly", "--l"}, {"height", "--gap"},
+      {"diameter", "--diameter"}, {"frequency", "--frequency"}, {"amplitude", "--amplitude"},
+      {"gamma_accel", "--gamma-accel"}, {"gravity", "--gravity"}, {"young", "--young"},
+      {"gamma_n", "--gamma-n"}, {"gamma_s", "--gamma-s"}, {"wall_young", "--wall-young"},
+      {"wall_gamma_n", "--wall-gamma-n"}, {"wall_gamma_s", "--wall-gamma-s"},
+      {"restitution", "--restitution"}, {"contact_time", "--contact-time"},
+      {"steps_per_contact", "--steps-per-contact"}, {"skin", "--skin"},
+      {"threads", "--threads"}, {"bin_size", "--bin"}, {"duration", "--time"}};
+  const auto found = flags.find(parameter);
+  return found == flags.end() ? std::string() : found->second;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Scene scene;
+  CLI::App app{"granlayer-soft: the soft-sphere vibrated layer (SI units; --l, --gap and --bin "
+               "in sphere diameters)"};
+  app.add_option("--n", scene.n, "number of spheres")->capture_default_str()
+      ->check(within(1, 1e7));
+  app.add_option("--l", scene.l, "box side L in sigma (L x L, periodic)")->capture_default_str()
+      ->check(within(3, 1e4));
+  app.add_option("--gap", scene.gap, "plate gap H in sigma")->capture_default_str()
+      ->check(within(1, 10));
+  app.add_option("--diameter", scene.diameter, "sphere diameter sigma (m)")->capture_default_str()
+      ->check(above_zero_up_to(1));
+  app.add_option("--frequency", scene.frequency, "plate frequency nu (Hz)")->capture_default_str()
+      ->check(above_zero_up_to(1e6));
+  auto* gamma_option =
+      app.add_option("--gamma-accel", scene.gamma_accel,
+                     "peak plate acceleration in units of g, Gamma = A (2 pi nu)^2 / g")
+          ->capture_default_str()
+          ->check(within(0, 1e3));
+  auto* amplitude_option =
+      app.add_option("--amplitude", scene.amplitude, "plate amplitude A (m), instead of Gamma; "
+                                                     "0: still plates")
+          ->check(within(0, 1));
+  amplitude_option->excludes(gamma_option);
+  app.add_option("--gravity", scene.gravity, "g (m/s^2); 0: no gravity")->capture_default_str()
+      ->check(within(0, 1e4));
+  auto* young_option = app.add_option("--young", scene.young,
+                                      "sphere-sphere stiffness Y per unit mass (1/s^2); "
+                                      "default 1e7")
+                           ->check(above_zero_up_to(1e15));
+  auto* gamma_n_option = app.add_option("--gamma-n", scene.gamma_n,
+                                        "sphere-sphere normal damping (1/s); default 200")
+                             ->check(within(0, 1e9));
+  app.add_option("--gamma-s", scene.gamma_s, "sphere-sphere shear damping (1/s)")
+      ->capture_default_str()
+      ->check(within(0, 1e9));
+  app.add_option("--wall-young", scene.wall_young, "sphere-plate stiffness (1/s^2); default: Y")
+      ->check(above_zero_up_to(1e15));
+  app.add_option("--wall-gamma-n", scene.wall_gamma_n,
+                 "sphere-plate normal damping (1/s); default: gamma_n")
+      ->check(within(0, 1e9));
+  app.add_option("--wall-gamma-s", scene.wall_gamma_s,
+                 "sphere-plate shear damping (1/s); default: gamma_s")
+      ->check(within(0, 1e9));
+  auto* e_option = app.add_option("--restitution", scene.restitution,
+                                  "sphere-sphere restitution e, instead of Y and gamma_n "
+                                  "(default with --contact-time: the paper's 0.8688)")
+                       ->check(above_zero_up_to(1));
+  auto* tc_option = app.add_option("--contact-time", scene.contact_time,
+                                   "sphere-sphere contact time t_c (s), instead of Y and "
+                                   "gamma_n (default with --restitution: the paper's)")
+                        ->check(within(1e-7, 1));  // shorter: Y above the --young range
+  for (auto* derived : {e_option, tc_option}) {
+    derived->excludes(young_option);
+    derived->excludes(gamma_n_option);
+  }
+  app.add_option("--steps-per-contact", scene.steps_per_contact,
+                 "time steps per (shorter) contact time")
+      ->capture_default_str()
+      ->check(within(2, 1e6));
+  app.add_option("--skin", scene.skin, "Verlet skin in diameters")->capture_default_str()
+      ->check(within(0, 2));
+  app.add_option("--time", scene.time, "averaging time (s)")->capture_default_str()
+      ->check(above_zero_up_to(1e6));
+  app.add_option("--settle", scene.settle, "time before averaging (s)")->capture_default_str()
+      ->check(within(0, 1e6));
+  app.add_option("--sample-every", scene.sample_every,
+                 "time between snapshots for temperature, Psi8 and the fields (s), rounded "
+                 "to split --time evenly")
+      ->capture_default_str()
+      ->check(above_zero_up_to(1e6));
+  app.add_option("--seed", scene.seed, "random seed")->capture_default_str();
+  app.add_option("--threads", scene.threads, "threads for the force loop (OpenMP builds)")
+      ->capture_default_str()
+      ->check(within(1, 1024));
+  app.add_option("--material-density", scene.material_density,
+                 "sphere material density (kg/m^3): converts powers per unit mass to W")
+      ->capture_default_str()
+      ->check(above_zero_up_to(1e5));
+  app.add_option("--bin", scene.bin, "bin size of the --fields maps, in sigma, at most L")
+      ->capture_default_str()
+      ->check(above_zero_up_to(1e4));
+  app.add_option("--fields", scene.fields,
+                 "CSV of the binned maps: x, y (m), number_density (1/m^2), "
+                 "temperature_horizontal (m^2/s^2), psi8, power_in (W/m^2, both plates)");
+  app.add_flag("--json", scene.json, "print one JSON object");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const Setup setup = setup_of(scene);
+    if (scene.fields) check_writable(*scene.fields);
+    const Results results = dispatch(scene, setup);
+    if (results.threads < scene.threads) {
+      std::fprintf(stderr, "granlayer-soft: built without OpenMP: running on %d thread(s), not "
+                           "%d\n", results.threads, scene.threads);
+    }
+    if (scene.fields) write_fields(*scene.fields, results.fields);
+    print(results, scene, setup, scene.json);
+  } catch (const ParameterError& error) {
+    const std::string flag = flag_of(error.parameter());
+    if (flag.empty()) {
+      std::fprintf(stderr, "%s\n", error.what());
+    } else {
+      std::fprintf(stderr, "granlayer-soft: %s: %s\n", flag.c_str(), error.what());
+    }
+    return 2;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s\n", error.what());
+    return 2;
+  }
+  return 0;
+}
