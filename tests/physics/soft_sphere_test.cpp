@@ -155,6 +155,48 @@ TEST_CASE("An elastic pair collision conserves energy to third order in dt") {
   }
 }
 
+TEST_CASE("An elastic gas keeps its energy, with an error bounded in time and O(dt²)") {
+  // 150 rough spheres with γ = 0 everywhere (no shear either: energy is then conserved exactly
+  // by the dynamics), fast and spinning, between still plates, over 0.2 s (about 200 contacts).
+  std::vector<double> largest;
+  for (const double k : {50.0, 100.0, 200.0}) {
+    const Slab<> slab = small_slab(12.0);
+    Random random(9);
+    RoughSphereStore<> store(150);
+    store.positions() = lattice_placement(slab, 150, random);
+    thermal_velocities(store.velocities(), 1e-2, random);
+    for (Index i = 0; i < store.size(); ++i) {
+      store.angular_velocities().col(i) << 100 * random.normal(), 100 * random.normal(),
+          100 * random.normal();
+    }
+    auto law = SpringDashpot<>::paper();
+    law.sphere.damping = law.plate.damping = law.shear = law.plate_shear = 0;
+    TimeSteppedEngine<Free> engine(store, slab, law, {.steps_per_contact = k});
+    const auto energy = [&] {
+      return engine.kinetic_energy() + engine.pair_elastic_energy() +
+             engine.plate_elastic_energy();
+    };
+    const double start = energy();
+    const Index steps = Index(0.2 / engine.dt());
+    double first_half = 0;
+    double second_half = 0;
+    for (Index s = 0; s < steps; s += 10) {
+      engine.run(10);
+      double& half = s < steps / 2 ? first_half : second_half;
+      half = std::max(half, std::abs(energy() - start) / start);
+    }
+    // Bounded: no secular drift from the first half of the run to the second.
+    CHECK(second_half < 2 * first_half);
+    largest.push_back(std::max(first_half, second_half));
+  }
+  CHECK(largest[0] < 1e-3);
+  // Verlet's energy error while springs act is O(dt²). The largest error over a run of
+  // chaotic trajectories scatters by some ten per cent from run to run, hence the band.
+  for (std::size_t k = 0; k + 1 < largest.size(); ++k) {
+    CHECK_THAT(std::log2(largest[k] / largest[k + 1]), WithinAbs(2.0, 0.5));
+  }
+}
+
 TEST_CASE("A sphere bouncing on a plate reproduces the plate restitution") {
   const auto law = SpringDashpot<>::paper();
   const double e = restitution(law.plate, ContactPartner::plate);  // 0.905
