@@ -19,8 +19,10 @@
 /// dt while the elastic part stays second order; docs/accuracy.md shows both orders.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -158,8 +160,7 @@ class TimeSteppedEngine {
   void run(Index count) {
     require_in_range<Index>("steps", count, 0, std::numeric_limits<Index>::max(), "[0, 2^63)");
     if (count == 0) return;
-    kick(dt_ / 2);
-    drift();
+    kick_drift(dt_ / 2);
     for (Index k = 0; k < count; ++k) {
       time_ = S(steps_ + 1) * dt_;  // a product, not a running sum: no drift over 10^9 steps
       if (moved_beyond_skin_) {
@@ -171,8 +172,7 @@ class TimeSteppedEngine {
       add_plate_forces</*record=*/probing>();
       ++steps_;
       if (k + 1 < count) {
-        kick(dt_);
-        drift();
+        kick_drift(dt_);
       } else {
         kick(dt_ / 2);
       }
@@ -183,9 +183,10 @@ class TimeSteppedEngine {
   /// between its two kicks (the neighbour lists are refreshed if the spheres moved far enough).
   /// For benchmarks of the force loop alone.
   void refresh_forces() {
-    if (largest_displacement2(list_) > list_.rebuild_trigger2()) {
+    check_displacements();
+    if (moved_beyond_skin_) {
       rebuild_list();
-    } else if (use_near_ && largest_displacement2(near_) > near_.rebuild_trigger2()) {
+    } else if (use_near_ && moved_beyond_margin_) {
       near_.rebuild_from(list_, particles_.positions());
     }
     particles_.forces().setZero();
@@ -339,32 +340,102 @@ class TimeSteppedEngine {
     if constexpr (rotates) particles_.angular_velocities().noalias() += h * particles_.torques();
   }
 
-  // r += v dt, then the accumulators restart from zero for the next force evaluation.
-  void drift() {
-    auto& r = particles_.positions();
-    r.noalias() += dt_ * particles_.velocities();
-    moved_beyond_skin_ = largest_displacement2(list_) > list_.rebuild_trigger2();
-    if (use_near_ && !moved_beyond_skin_) {
-      moved_beyond_margin_ = largest_displacement2(near_) > near_.rebuild_trigger2();
+  // kick(h), then r += v dt and the accumulators zeroed for the next force evaluation, fused
+  // into one pass, then the displacement checks. The arrays outgrow L1, so each separate pass
+  // was a trip through L2: the kick, drift, check and zeroing passes had cost a fifth of a
+  // step. The same operations in the same order as kick(h) followed by separate passes:
+  // bit-identical.
+  void kick_drift(S h) {
+    S* w = nullptr;
+    S* alpha = nullptr;
+    if constexpr (rotates) {
+      w = particles_.angular_velocities().data();
+      alpha = particles_.torques().data();
     }
-    particles_.forces().setZero();
-    if constexpr (rotates) particles_.torques().setZero();
+    S fall = S(0);
+    if constexpr (has_gravity) fall = h * gravity_.acceleration;
+    kick_drift_pass(particles_.size(), particles_.positions().data(),
+                    particles_.velocities().data(), particles_.forces().data(), w, alpha, h, dt_,
+                    fall);
+    check_displacements();
   }
 
-  // The largest squared displacement of a sphere since `list` was built: a max-reduction with
-  // no early exit, so it vectorises.
-  [[nodiscard]] S largest_displacement2(const VerletList<S>& list) const {
-    const S* now = particles_.positions().data();
-    const S* then = list.reference_positions().data();
-    const Index n = particles_.size();
-    S largest = 0;
-    for (Index i = 0; i < n; ++i) {
-      const S dx = now[3 * i] - then[3 * i];
-      const S dy = now[3 * i + 1] - then[3 * i + 1];
-      const S dz = now[3 * i + 2] - then[3 * i + 2];
-      largest = std::max(largest, dx * dx + dy * dy + dz * dz);
+  // Sets moved_beyond_skin_ and moved_beyond_margin_ from the present positions. Without a
+  // near list its test runs against the outer reference with no limit: never true.
+  void check_displacements() {
+    const S* then = list_.reference_positions().data();
+    const std::array<bool, 2> moved = moved_beyond(
+        particles_.size(), particles_.positions().data(), then,
+        use_near_ ? near_.reference_positions().data() : then, list_.rebuild_trigger2(),
+        use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity());
+    moved_beyond_skin_ = moved[0];
+    moved_beyond_margin_ = moved[1];
+  }
+
+  // The loop of kick_drift over the flat arrays, in blocks of four spheres (twelve scalars), so
+  // that gravity, which acts on every third scalar, is a fixed pattern within a block and the
+  // block vectorises at any SIMD width that divides twelve. x − 0 is x exactly, so the zeros of
+  // the pattern change nothing. A static function on __restrict pointers: GCC vectorises it
+  // this way, not as a member function reading members.
+  static void kick_drift_pass(Index n, S* __restrict x, S* __restrict v, S* __restrict a,
+                              S* __restrict w, S* __restrict alpha, S h, S dt, S fall) {
+    constexpr int block = 12;
+    S pattern[block];
+    for (int j = 0; j < block; ++j) pattern[j] = j % 3 == 2 ? fall : S(0);
+    // The body is written out twice, for the blocks and for the rest: through a lambda GCC
+    // loses __restrict and checks for aliasing block by block.
+    const Index blocks = 3 * n / block;
+    for (Index b = 0; b < blocks; ++b) {
+      for (int j = 0; j < block; ++j) {
+        const Index k = block * b + j;
+        S vk = v[k] + h * a[k];
+        if constexpr (has_gravity) vk -= pattern[j];
+        v[k] = vk;
+        x[k] += dt * vk;
+        a[k] = S(0);
+        if constexpr (rotates) {
+          w[k] += h * alpha[k];
+          alpha[k] = S(0);
+        }
+      }
     }
-    return largest;
+    for (Index k = block * blocks; k < 3 * n; ++k) {
+      S vk = v[k] + h * a[k];
+      if constexpr (has_gravity) vk -= pattern[k % 3];
+      v[k] = vk;
+      x[k] += dt * vk;
+      a[k] = S(0);
+      if constexpr (rotates) {
+        w[k] += h * alpha[k];
+        alpha[k] = S(0);
+      }
+    }
+  }
+
+  // Whether some sphere has moved further than sqrt(`limit`) from `then`, and than
+  // sqrt(`near_limit`) from `near_then`, in one pass. An integer OR of comparisons rather than
+  // a max-reduction: std::max is not associative to the compiler (NaN), so a max chains every
+  // sphere through one register (4 cycles of latency each) and keeps the loop scalar; the OR
+  // vectorises (with AVX2 or better; GCC keeps the stride-3 loads scalar for plain SSE2). A NaN
+  // displacement compares false in both forms.
+  static std::array<bool, 2> moved_beyond(Index n, const S* __restrict now,
+                                          const S* __restrict then,
+                                          const S* __restrict near_then, S limit, S near_limit) {
+    int far = 0;
+    int near_far = 0;
+    for (Index i = 0; i < n; ++i) {
+      S d2 = 0;
+      S e2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const S dk = now[3 * i + c] - then[3 * i + c];
+        const S ek = now[3 * i + c] - near_then[3 * i + c];
+        d2 += dk * dk;
+        e2 += ek * ek;
+      }
+      far |= int(d2 > limit);
+      near_far |= int(e2 > near_limit);
+    }
+    return {far != 0, near_far != 0};
   }
 
   [[nodiscard]] S shear() const {
@@ -397,8 +468,7 @@ class TimeSteppedEngine {
     const std::uint8_t* codes = candidates().shift_codes().data();
     const S sigma = slab_.diameter;
     const S sigma2 = sigma * sigma;
-    const S gamma_s = shear();
-    const NormalContact<S> law = contacts_.sphere;
+    const detail::PairConstants<S> constants(contacts_.sphere, shear(), sigma);
 
     touching.resize(std::size_t(end - begin));
     std::int32_t* found = touching.data();
@@ -439,8 +509,8 @@ class TimeSteppedEngine {
         for (int c = 0; c < 3; ++c) spin_sum[c] = w[3 * i + c] + w[3 * j + c];
       }
       detail::ContactResult<S> contact{};
-      detail::pair_contact<S, shears, rotates, Dissipation>(law, gamma_s, sigma, d, r2, dv,
-                                                            spin_sum, contact);
+      detail::pair_contact<S, shears, rotates, Dissipation>(constants, d, r2, dv, spin_sum,
+                                                            contact);
       for (int c = 0; c < 3; ++c) {
         a[3 * i + c] += contact.force[c];
         a[3 * j + c] -= contact.force[c];
@@ -539,22 +609,49 @@ class TimeSteppedEngine {
     const S half = dt_ / 2;
     const S gamma_s = plate_shear();
     const NormalContact<S> law = contacts_.plate;
+    const S spin_rate = S(5) / sigma;
     bool escaped = false;
     S work[2] = {0, 0};
     S drive = 0;
     S lost_normal = 0;
     S lost_tangential = 0;
+    // The spheres touching a plate (about one in ten, at random: a branch on each would be
+    // mispredicted often) are collected without branches, then the kernel runs on those alone.
+    // A NaN height is collected too, and counts as escaped. With AVX2 or better the test is a
+    // separate loop writing a flag per sphere, which vectorises, and the collection reads the
+    // flags; without (plain SSE2) GCC keeps that loop scalar, and one scan that tests and
+    // collects is cheaper.
+    plate_touching_.resize(std::size_t(n));
+    std::int32_t* found = plate_touching_.data();
+    std::size_t count = 0;
+#if defined(__AVX2__)
+    plate_flags_.resize(std::size_t(n));
+    flag_plate_contacts(n, x, plate_flags_.data(), radius, bottom, top);
+    const std::uint8_t* flags = plate_flags_.data();
+    for (Index i = 0; i < n; ++i) {
+      found[count] = std::int32_t(i);
+      count += flags[i];
+    }
+#else
     for (Index i = 0; i < n; ++i) {
       const S z = x[3 * i + 2];
       const S low = radius - (z - bottom);
       const S high = z + radius - top;
-      if (low <= 0 && high <= 0) continue;  // most spheres, most steps: nothing to do
+      found[count] = std::int32_t(i);
+      count += std::size_t(!(low <= 0) | !(high <= 0));
+    }
+#endif
+    for (std::size_t m = 0; m < count; ++m) {
+      const Index i = found[m];
+      const S z = x[3 * i + 2];
+      const S low = radius - (z - bottom);
+      const S high = z + radius - top;
       // Written so that NaN positions count as escaped too.
       escaped |= !(low < radius && high < radius);
       const int plate = low > 0 ? 0 : 1;
       const S up = plate == 0 ? S(1) : S(-1);
       detail::ContactResult<S> contact{};
-      detail::plate_contact<S, shears, rotates, Record>(law, gamma_s, sigma, up,
+      detail::plate_contact<S, shears, rotates, Record>(law, gamma_s, sigma, spin_rate, up,
                                                          plate == 0 ? low : high, v + 3 * i,
                                                          w ? w + 3 * i : nullptr, plate_speed,
                                                          contact);
@@ -599,6 +696,17 @@ class TimeSteppedEngine {
     }
   }
 
+  // flags[i] = 1 if sphere i overlaps a plate or its height is NaN, else 0.
+  static void flag_plate_contacts(Index n, const S* __restrict x, std::uint8_t* __restrict flags,
+                                  S radius, S bottom, S top) {
+    for (Index i = 0; i < n; ++i) {
+      const S z = x[3 * i + 2];
+      const S low = radius - (z - bottom);
+      const S high = z + radius - top;
+      flags[i] = std::uint8_t(!(low <= 0) | !(high <= 0));
+    }
+  }
+
   [[noreturn]] void throw_escaped() const {
     const S bottom = plates_.offset(time_);
     for (Index i = 0; i < particles_.size(); ++i) {
@@ -630,6 +738,8 @@ class TimeSteppedEngine {
       accounts_{};
   std::vector<ForceBuffer> buffers_;
   std::vector<std::int32_t> touching_;  // scratch: the listed pairs in contact this step
+  std::vector<std::int32_t> plate_touching_;  // scratch: the spheres touching a plate
+  std::vector<std::uint8_t> plate_flags_;     // scratch: 1 for a sphere touching a plate
   S dt_ = 0;
   S time_ = 0;
   Index steps_ = 0;

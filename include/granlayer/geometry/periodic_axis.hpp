@@ -18,8 +18,11 @@ S nearest_image(S d, S length) {
 /// finite `x` (a formula with floor(x / length) overflows for |x| near the largest double).
 /// Adding `length` to a tiny negative remainder can round up to `length` itself; that case
 /// folds to 0.
+/// A value already inside returns at once (what fmod would give, exactly): fmod is a libm call
+/// of some 20 ns, and most values folded are inside.
 template <class S>
 S fold_into_box(S x, S length) {
+  if (x >= S(0) && x < length) return x;
   S folded = std::fmod(x, length);
   if (folded < S(0)) folded += length;
   if (folded >= length) folded = S(0);

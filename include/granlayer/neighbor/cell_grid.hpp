@@ -164,6 +164,23 @@ class CellGrid {
     }
   }
 
+  /// Number of calls `for_each_candidate_pair` makes after the last rebuild (O(cells)): a
+  /// bound for buffers filled without a capacity check.
+  [[nodiscard]] Index candidate_pair_count() const {
+    Index total = 0;
+    const Index cells = cell_count();
+    for (Index c = 0; c < cells; ++c) {
+      const Index here = Index(particles_in(c).size());
+      Index there = 0;
+      for (Index k = forward_start_[static_cast<std::size_t>(c)];
+           k < forward_start_[static_cast<std::size_t>(c) + 1]; ++k) {
+        there += Index(particles_in(forward_[static_cast<std::size_t>(k)]).size());
+      }
+      total += here * (here - 1) / 2 + here * there;
+    }
+    return total;
+  }
+
   /// Calls `f(j)` for every particle j ≠ `i` in the cell of `i` or an adjacent one.
   template <class F>
   void for_each_candidate(Index i, F&& f) const {

@@ -8,6 +8,7 @@
 /// per pair), so the force loop subtracts positions and adds a stored shift instead of folding
 /// the separation; positions must therefore not be wrapped between rebuilds.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -45,40 +46,59 @@ class VerletList {
   void rebuild(const Matrix3X<S>& positions) {
     grid_.rebuild(positions);
     reference_ = positions;
-    firsts_.clear();
-    seconds_.clear();
-    shift_codes_.clear();
-    // Pairs come out cell by cell, so neighbouring entries touch neighbouring spheres. Pairs
-    // seen through no periodic image go first, so the force loop can skip the shift for them.
+    // Sized for every candidate, then filled without a branch on the distance (about one
+    // candidate in three is kept, at random: a branch would be mispredicted often) and cut to
+    // what was kept. The vectors keep their capacity, so in steady state nothing is allocated.
+    const auto bound = static_cast<std::size_t>(grid_.candidate_pair_count());
+    firsts_.resize(bound);
+    seconds_.resize(bound);
     shifted_.clear();
+    std::int32_t* first = firsts_.data();
+    std::int32_t* second = seconds_.data();
+    const S* x = positions.data();
+    // Local copies: the rare push_back below is a call, after which members would be reloaded.
+    const S range2 = range2_;
+    const std::array<S, 3> length{lengths_[0], lengths_[1], lengths_[2]};
+    const std::array<bool, 3> periodic = periodic_;
+    std::size_t kept = 0;
+    // Pairs come out cell by cell, so neighbouring entries touch neighbouring spheres. Pairs
+    // seen through no periodic image go first, so the force loop can skip the shift for them;
+    // the others (only across the box's faces: a well-predicted branch) are set aside.
     grid_.for_each_candidate_pair([&](Index i, Index j) {
-      Vec3<S> d = positions.col(i) - positions.col(j);
+      S d[3];
       int code = 0;
       for (int axis = 0; axis < 3; ++axis) {
+        d[axis] = x[3 * i + axis] - x[3 * j + axis];
         int image = 0;
-        if (periodic_[axis]) {
-          const S half = lengths_[axis] / 2;
+        if (periodic[axis]) {
+          const S half = length[axis] / 2;
           image = (d[axis] < -half) - (d[axis] > half);
-          d[axis] += S(image) * lengths_[axis];
+          d[axis] += S(image) * length[axis];
         }
         code = code * 3 + (image + 1);
       }
-      if (d.squaredNorm() < range2_) {
-        if (code == unshifted_code) {
-          firsts_.push_back(static_cast<std::int32_t>(i));
-          seconds_.push_back(static_cast<std::int32_t>(j));
-          shift_codes_.push_back(static_cast<std::uint8_t>(code));
-        } else {
-          shifted_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j),
-                              static_cast<std::uint8_t>(code)});
-        }
+      const bool in_range = d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < range2;
+      if (code == unshifted_code) {
+        first[kept] = static_cast<std::int32_t>(i);
+        second[kept] = static_cast<std::int32_t>(j);
+        kept += std::size_t(in_range);
+      } else if (in_range) {
+        shifted_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j),
+                            static_cast<std::uint8_t>(code)});
       }
     });
-    unshifted_count_ = Index(firsts_.size());
+    unshifted_count_ = Index(kept);
+    const std::size_t total = kept + shifted_.size();
+    firsts_.resize(total);
+    seconds_.resize(total);
+    shift_codes_.resize(total);
+    std::fill(shift_codes_.begin(), shift_codes_.begin() + std::ptrdiff_t(kept),
+              static_cast<std::uint8_t>(unshifted_code));
     for (const ShiftedPair& pair : shifted_) {
-      firsts_.push_back(pair.i);
-      seconds_.push_back(pair.j);
-      shift_codes_.push_back(pair.code);
+      firsts_[kept] = pair.i;
+      seconds_[kept] = pair.j;
+      shift_codes_[kept] = pair.code;
+      ++kept;
     }
     ++builds_;
   }
@@ -89,29 +109,48 @@ class VerletList {
   void rebuild_from(const VerletList& outer, const Matrix3X<S>& positions) {
     reference_ = positions;
     const std::size_t total = outer.firsts_.size();
+    const auto plain = static_cast<std::size_t>(outer.unshifted_count_);
     firsts_.resize(total);
     seconds_.resize(total);
     shift_codes_.resize(total);
+    // Raw pointers and values read before anything is written: through the vectors, every
+    // store (a byte store may alias anything) made the compiler reload what it had read.
     const S* x = positions.data();
-    // Branch-free compaction: each pair is written, and kept by advancing the cursor.
+    const std::int32_t* from_first = outer.firsts_.data();
+    const std::int32_t* from_second = outer.seconds_.data();
+    const std::uint8_t* from_code = outer.shift_codes_.data();
+    std::int32_t* first = firsts_.data();
+    std::int32_t* second = seconds_.data();
+    std::uint8_t* code = shift_codes_.data();
+    const S range2 = range2_;
+    // Branch-free compaction: each pair is written, and kept by advancing the cursor. The
+    // unshifted pairs need no shift, and their code is known.
     std::size_t kept = 0;
-    const auto keep_range = [&](std::size_t begin, std::size_t end) {
-      for (std::size_t k = begin; k < end; ++k) {
-        const Index i = outer.firsts_[k];
-        const Index j = outer.seconds_[k];
-        const Vec3<S>& shift = shifts_[outer.shift_codes_[k]];
-        const S dx = x[3 * i] - x[3 * j] + shift[0];
-        const S dy = x[3 * i + 1] - x[3 * j + 1] + shift[1];
-        const S dz = x[3 * i + 2] - x[3 * j + 2] + shift[2];
-        firsts_[kept] = outer.firsts_[k];
-        seconds_[kept] = outer.seconds_[k];
-        shift_codes_[kept] = outer.shift_codes_[k];
-        kept += std::size_t(dx * dx + dy * dy + dz * dz < range2_);
-      }
-    };
-    keep_range(0, std::size_t(outer.unshifted_count_));
+    for (std::size_t k = 0; k < plain; ++k) {
+      const std::int32_t i = from_first[k];
+      const std::int32_t j = from_second[k];
+      const S dx = x[3 * i] - x[3 * j];
+      const S dy = x[3 * i + 1] - x[3 * j + 1];
+      const S dz = x[3 * i + 2] - x[3 * j + 2];
+      first[kept] = i;
+      second[kept] = j;
+      kept += std::size_t(dx * dx + dy * dy + dz * dz < range2);
+    }
     unshifted_count_ = Index(kept);
-    keep_range(std::size_t(outer.unshifted_count_), total);
+    std::fill(code, code + kept, static_cast<std::uint8_t>(unshifted_code));
+    for (std::size_t k = plain; k < total; ++k) {
+      const std::int32_t i = from_first[k];
+      const std::int32_t j = from_second[k];
+      const std::uint8_t c = from_code[k];
+      const Vec3<S>& shift = shifts_[c];
+      const S dx = x[3 * i] - x[3 * j] + shift[0];
+      const S dy = x[3 * i + 1] - x[3 * j + 1] + shift[1];
+      const S dz = x[3 * i + 2] - x[3 * j + 2] + shift[2];
+      first[kept] = i;
+      second[kept] = j;
+      code[kept] = c;
+      kept += std::size_t(dx * dx + dy * dy + dz * dz < range2);
+    }
     firsts_.resize(kept);
     seconds_.resize(kept);
     shift_codes_.resize(kept);

@@ -21,39 +21,86 @@ struct ContactResult {
   S dissipated_tangential;
 };
 
+/// The loop-invariant constants of the pair kernel, computed once per force pass.
+template <class S>
+struct PairConstants {
+  S diameter;
+  S young;          // Y
+  S damping;        // γ_n
+  S shear;          // γ_s
+  S normal_excess;  // γ_n − γ_s: the normal dashpot beyond the shear part (see below)
+  S shear_half;     // γ_s σ/2
+  S spin_rate;      // 5 γ_s / σ
+  S spin_half;      // 5 γ_s / 2 = spin_rate · σ/2
+
+  PairConstants(const NormalContact<S>& law, S shear_rate, S sigma)
+      : diameter(sigma),
+        young(law.young),
+        damping(law.damping),
+        shear(shear_rate),
+        normal_excess(law.damping - shear_rate),
+        shear_half(shear_rate * sigma / 2),
+        spin_rate(S(5) * shear_rate / sigma),
+        spin_half(S(5) * shear_rate / 2) {}
+};
+
 /// Pair kernel. `d` = r_i − r_j with |d|² = `r2` < σ²; `dv` = v_i − v_j; `spin_sum` = ω_i + ω_j
-/// (ignored unless `Rotates`). Contact point velocity: v_i − v_j − (σ/2)(ω_i + ω_j) × n.
+/// (ignored unless `Rotates`). Contact point velocity: v_c = v_i − v_j − (σ/2)(ω_i + ω_j) × n.
+///
+/// Written for a short dependency chain: the square root and the division are the slow part,
+/// so everything that does not need them (d·dv, ω × d, d × dv, d·ω) is formed in parallel with
+/// them, and what follows is a few multiply-adds. With n = d/r, w = ω_i + ω_j, γ_s = shear:
+///   v_n = v_c·n = (d·dv)/r                       ((w × n)·n = 0),
+///   v_t = v_c − v_n n = dv − v_n n − (σ/2r) w × d,
+///   F   = (Y(σ − r) − γ_n v_n) n − γ_s v_t
+///       = [Y(σ − r)/r − (γ_n − γ_s)(d·dv)/r²] d − γ_s dv + (γ_s σ/2r) w × d,
+///   α   = −(5/σ) n × F_t = (5γ_s/σ) n × v_t, and with n × (w × n) = w − (n·w) n,
+///       = (5γ_s/σ)(d × dv)/r − (5γ_s/2) [w − (d·w) d / r²].
+/// This is the direct form rearranged: it agrees with it to rounding.
 template <class S, bool Shear, bool Rotates, bool Dissipation>
-inline void pair_contact(const NormalContact<S>& law, S shear, S diameter, const S* d, S r2,
-                         const S* dv, const S* spin_sum, ContactResult<S>& out) {
+inline void pair_contact(const PairConstants<S>& k, const S* d, S r2, const S* dv,
+                         const S* spin_sum, ContactResult<S>& out) {
+  // 1/r² and r side by side (both in the divider, pipelined), 1/r from them.
+  const S inv_r2 = S(1) / r2;
   const S r = std::sqrt(r2);
-  const S inv_r = S(1) / r;
-  const S n[3] = {d[0] * inv_r, d[1] * inv_r, d[2] * inv_r};
-  const S overlap = diameter - r;
-  S vc[3] = {dv[0], dv[1], dv[2]};
-  if constexpr (Rotates) {
-    const S half = diameter / 2;
-    vc[0] -= half * (spin_sum[1] * n[2] - spin_sum[2] * n[1]);
-    vc[1] -= half * (spin_sum[2] * n[0] - spin_sum[0] * n[2]);
-    vc[2] -= half * (spin_sum[0] * n[1] - spin_sum[1] * n[0]);
-  }
-  const S vn = vc[0] * n[0] + vc[1] * n[1] + vc[2] * n[2];
-  const S normal = law.young * overlap - law.damping * vn;
-  for (int k = 0; k < 3; ++k) out.force[k] = normal * n[k];
-  if constexpr (Dissipation) out.dissipated_normal = law.damping * vn * vn;
-  if constexpr (Shear) {
-    const S vt[3] = {vc[0] - vn * n[0], vc[1] - vn * n[1], vc[2] - vn * n[2]};
-    const S ft[3] = {-shear * vt[0], -shear * vt[1], -shear * vt[2]};
-    for (int k = 0; k < 3; ++k) out.force[k] += ft[k];
+  const S along = d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2];  // d·dv
+  const S inv_r = r * inv_r2;
+  const S vn = along * inv_r;
+  if constexpr (Dissipation) out.dissipated_normal = k.damping * vn * vn;
+  if constexpr (!Shear) {
+    const S scale = (k.young * (k.diameter - r) - k.damping * vn) * inv_r;
+    for (int c = 0; c < 3; ++c) out.force[c] = scale * d[c];
+  } else {
+    S wxd[3] = {0, 0, 0};  // w × d
+    if constexpr (Rotates) {
+      const S* w = spin_sum;
+      wxd[0] = w[1] * d[2] - w[2] * d[1];
+      wxd[1] = w[2] * d[0] - w[0] * d[2];
+      wxd[2] = w[0] * d[1] - w[1] * d[0];
+    }
+    const S scale = k.young * (k.diameter - r) * inv_r - k.normal_excess * along * inv_r2;
+    const S twist = k.shear_half * inv_r;
+    for (int c = 0; c < 3; ++c) {
+      out.force[c] = scale * d[c] + (twist * wxd[c] - k.shear * dv[c]);
+    }
     if constexpr (Dissipation) {
-      out.dissipated_tangential = shear * (vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
+      S vt2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const S vt = dv[c] - vn * d[c] * inv_r - k.diameter / 2 * inv_r * wxd[c];
+        vt2 += vt * vt;
+      }
+      out.dissipated_tangential = k.shear * vt2;
     }
     if constexpr (Rotates) {
-      // τ = (−σ/2 n) × m F_t on each sphere; divided by I = m σ²/10: −(5/σ) n × F_t.
-      const S c = -S(5) / diameter;
-      out.spin_up[0] = c * (n[1] * ft[2] - n[2] * ft[1]);
-      out.spin_up[1] = c * (n[2] * ft[0] - n[0] * ft[2]);
-      out.spin_up[2] = c * (n[0] * ft[1] - n[1] * ft[0]);
+      const S* w = spin_sum;
+      const S dxv[3] = {d[1] * dv[2] - d[2] * dv[1], d[2] * dv[0] - d[0] * dv[2],
+                        d[0] * dv[1] - d[1] * dv[0]};  // d × dv
+      const S dw = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
+      const S roll = k.spin_rate * inv_r;
+      const S tilt = k.spin_half * dw * inv_r2;
+      for (int c = 0; c < 3; ++c) {
+        out.spin_up[c] = roll * dxv[c] + (tilt * d[c] - k.spin_half * w[c]);
+      }
     }
   }
 }
@@ -62,8 +109,10 @@ inline void pair_contact(const NormalContact<S>& law, S shear, S diameter, const
 /// velocity `v`, spin `w` (ignored unless `Rotates`), plate speed `plate_speed` along z.
 /// Contact point velocity relative to the plate: v − ż_b ẑ − (σ/2) ω × n.
 template <class S, bool Shear, bool Rotates, bool Dissipation>
-inline void plate_contact(const NormalContact<S>& law, S shear, S diameter, S up, S overlap,
-                          const S* v, const S* w, S plate_speed, ContactResult<S>& out) {
+/// `spin_rate` = 5/σ, passed in so the loop does not divide for each contact.
+inline void plate_contact(const NormalContact<S>& law, S shear, S diameter, S spin_rate, S up,
+                          S overlap, const S* v, const S* w, S plate_speed,
+                          ContactResult<S>& out) {
   S vc[3] = {v[0], v[1], v[2] - plate_speed};
   if constexpr (Rotates) {
     // ω × (up ẑ) = up (ω_y, −ω_x, 0).
@@ -85,7 +134,7 @@ inline void plate_contact(const NormalContact<S>& law, S shear, S diameter, S up
     if constexpr (Dissipation) out.dissipated_tangential = shear * (vc[0] * vc[0] + vc[1] * vc[1]);
     if constexpr (Rotates) {
       // −(5/σ) n × F_t with n = up ẑ: −(5/σ) up (−F_y, F_x, 0).
-      const S c = S(5) / diameter * up;
+      const S c = spin_rate * up;
       out.spin_up[0] = c * fy;
       out.spin_up[1] = -c * fx;
       out.spin_up[2] = S(0);
