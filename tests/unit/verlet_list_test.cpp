@@ -97,3 +97,23 @@ TEST_CASE("The list asks for a rebuild once a sphere has moved half the skin") {
   r(0, 0) += 0.002;
   CHECK(list.needs_rebuild(r));
 }
+
+TEST_CASE("The near list filtered by several threads is the one-thread list") {
+  Random random(12);
+  const Slab<> slab{.lx = 11.0, .ly = 9.0, .height = 1.75};
+  const Matrix3X<double> r = scatter(slab, 150, random);
+  VerletList<> outer(slab, 1.0, 0.6);
+  outer.rebuild(r);
+  VerletList<> one(slab, 1.0, 0.1);
+  one.rebuild_from(outer, r, 1);
+  for (const int threads : {2, 3}) {
+    VerletList<> many(slab, 1.0, 0.1);
+    many.rebuild_from(outer, r, threads);
+    REQUIRE(many.pair_count() == one.pair_count());
+    CHECK(many.unshifted_count() == one.unshifted_count());
+    CHECK(std::equal(many.firsts().begin(), many.firsts().end(), one.firsts().begin()));
+    CHECK(std::equal(many.seconds().begin(), many.seconds().end(), one.seconds().begin()));
+    CHECK(std::equal(many.shift_codes().begin(), many.shift_codes().end(),
+                     one.shift_codes().begin()));
+  }
+}

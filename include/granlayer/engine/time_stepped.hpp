@@ -144,11 +144,16 @@ class TimeSteppedEngine {
     threads_ = 1;
 #endif
     buffers_.resize(std::size_t(threads_ - 1));
+    for (ForceBuffer& buffer : buffers_) {
+      buffer.force.setZero(3, particles_.size());
+      if constexpr (rotates) buffer.spin_up.setZero(3, particles_.size());
+    }
+    tallies_.resize(std::size_t(threads_));
     rebuild_list();
     particles_.forces().setZero(3, particles_.size());
     if constexpr (rotates) particles_.torques().setZero(3, particles_.size());
-    add_pair_forces();
-    add_plate_forces</*record=*/false>();
+    force_pass</*record=*/false, no_kick>();
+    settle_tallies</*record=*/false>(/*moved=*/false);
   }
 
   /// Advances one time step.
@@ -163,19 +168,14 @@ class TimeSteppedEngine {
     kick_drift(dt_ / 2);
     for (Index k = 0; k < count; ++k) {
       time_ = S(steps_ + 1) * dt_;  // a product, not a running sum: no drift over 10^9 steps
-      if (moved_beyond_skin_) {
-        rebuild_list();
-      } else if (use_near_ && moved_beyond_margin_) {
-        near_.rebuild_from(list_, particles_.positions());
-      }
-      add_pair_forces();
-      add_plate_forces</*record=*/probing>();
-      ++steps_;
+      refresh_lists();
       if (k + 1 < count) {
-        kick_drift(dt_);
+        force_pass<probing, kick_and_drift>();
       } else {
-        kick(dt_ / 2);
+        force_pass<probing, half_kick>();
       }
+      ++steps_;
+      settle_tallies<probing>(/*moved=*/k + 1 < count);
     }
   }
 
@@ -184,15 +184,11 @@ class TimeSteppedEngine {
   /// For benchmarks of the force loop alone.
   void refresh_forces() {
     check_displacements();
-    if (moved_beyond_skin_) {
-      rebuild_list();
-    } else if (use_near_ && moved_beyond_margin_) {
-      near_.rebuild_from(list_, particles_.positions());
-    }
+    refresh_lists();
     particles_.forces().setZero();
     if constexpr (rotates) particles_.torques().setZero();
-    add_pair_forces();
-    add_plate_forces</*record=*/false>();
+    force_pass</*record=*/false, no_kick>();
+    settle_tallies</*record=*/false>(/*moved=*/false);
   }
 
   /// Advances by at least `duration` (time units): ceil(duration / dt) steps.
@@ -266,12 +262,36 @@ class TimeSteppedEngine {
   }
 
  private:
+  static constexpr int no_kick = 0;
+  static constexpr int half_kick = 1;
+  static constexpr int kick_and_drift = 2;
+
+  struct PlateRecord {
+    Vec3<S> position;
+    int plate;
+    S work;
+  };
+  // What one thread found in its share of a force pass.
+  struct SphereTally {
+    bool escaped = false;
+    bool moved_beyond_skin = false;
+    bool moved_beyond_margin = false;
+    S work[2] = {0, 0};
+    S drive = 0;
+    S lost_normal = 0;
+    S lost_tangential = 0;
+    S pair_lost_normal = 0;
+    S pair_lost_tangential = 0;
+    std::size_t touching_pairs = 0;      // listed pairs in contact found by this thread
+    std::vector<PlateRecord> records;   // plate work for the probe, in sphere order
+    std::vector<std::int32_t> touching;  // scratch: spheres touching a plate
+    std::vector<std::uint8_t> flags;     // scratch: the same, one flag per sphere
+  };
+
   struct ForceBuffer {
     Matrix3X<S> force;
     Matrix3X<S> spin_up;
     std::vector<std::int32_t> touching;
-    S dissipated_normal = 0;
-    S dissipated_tangential = 0;
   };
 
   static const Slab<S>& validated(const Slab<S>& slab) {
@@ -318,6 +338,15 @@ class TimeSteppedEngine {
     }
   }
 
+  // Rebuilds the lists the last drift called for.
+  void refresh_lists() {
+    if (moved_beyond_skin_) {
+      rebuild_list();
+    } else if (use_near_ && moved_beyond_margin_) {
+      near_.rebuild_from(list_, particles_.positions(), threads_);
+    }
+  }
+
   // The pairs the contact search scans.
   [[nodiscard]] const VerletList<S>& candidates() const { return use_near_ ? near_ : list_; }
 
@@ -330,14 +359,7 @@ class TimeSteppedEngine {
       r(1, i) = granlayer::detail::fold_into_box(r(1, i), slab_.ly);
     }
     list_.rebuild(r);
-    if (use_near_) near_.rebuild_from(list_, r);
-  }
-
-  // v += a h, ω += α h, gravity included. Whole-array passes: they vectorise.
-  void kick(S h) {
-    particles_.velocities().noalias() += h * particles_.forces();
-    if constexpr (has_gravity) particles_.velocities().row(2).array() -= h * gravity_.acceleration;
-    if constexpr (rotates) particles_.angular_velocities().noalias() += h * particles_.torques();
+    if (use_near_) near_.rebuild_from(list_, r, threads_);
   }
 
   // kick(h), then r += v dt and the accumulators zeroed for the next force evaluation, fused
@@ -412,6 +434,25 @@ class TimeSteppedEngine {
     }
   }
 
+  // v += a h (gravity: `fall` = g h), ω += α h over flat arrays: the half kick ending a run.
+  static void kick_pass(Index n, S* __restrict v, const S* __restrict a, S* __restrict w,
+                        const S* __restrict alpha, S h, S fall) {
+    for (Index i = 0; i < n; ++i) {
+      v[3 * i] += h * a[3 * i];
+      v[3 * i + 1] += h * a[3 * i + 1];
+      S vz = v[3 * i + 2] + h * a[3 * i + 2];
+      if constexpr (has_gravity) vz -= fall;
+      v[3 * i + 2] = vz;
+    }
+    if constexpr (rotates) {
+      for (Index k = 0; k < 3 * n; ++k) w[k] += h * alpha[k];
+    } else {
+      (void)w;
+      (void)alpha;
+      (void)fall;
+    }
+  }
+
   // Whether some sphere has moved further than sqrt(`limit`) from `then`, and than
   // sqrt(`near_limit`) from `near_then`, in one pass. An integer OR of comparisons rather than
   // a max-reduction: std::max is not associative to the compiler (NaN), so a max chains every
@@ -453,23 +494,18 @@ class TimeSteppedEngine {
     }
   }
 
-  // Sphere–sphere forces of listed pairs [begin, end), into `a` and `alpha`. Two passes: a
-  // branch-free distance filter collects the pairs in contact (most listed pairs are not, and a
-  // branch on each would be mispredicted often), then the kernel runs on those alone.
-  template <bool Dissipation>
-  void add_pair_forces_range(Index begin, Index end, std::vector<std::int32_t>& touching, S* a,
-                             S* alpha, S& lost_normal, S& lost_tangential) const {
+  // Sphere–sphere forces come in two passes: a branch-free distance filter collects the listed
+  // pairs in contact (most are not, and a branch on each would be mispredicted often), then the
+  // kernel runs on those alone.
+  // The first pass: the listed pairs [begin, end) in contact now, into `touching`; returns how
+  // many.
+  std::size_t find_touching(Index begin, Index end, std::vector<std::int32_t>& touching) const {
     const S* x = particles_.positions().data();
-    const S* v = particles_.velocities().data();
-    const S* w = nullptr;
-    if constexpr (rotates) w = particles_.angular_velocities().data();
     const std::int32_t* firsts = candidates().firsts().data();
     const std::int32_t* seconds = candidates().seconds().data();
     const std::uint8_t* codes = candidates().shift_codes().data();
     const S sigma = slab_.diameter;
     const S sigma2 = sigma * sigma;
-    const detail::PairConstants<S> constants(contacts_.sphere, shear(), sigma);
-
     touching.resize(std::size_t(end - begin));
     std::int32_t* found = touching.data();
     std::size_t count = 0;
@@ -494,6 +530,21 @@ class TimeSteppedEngine {
       count += std::size_t(dx * dx + dy * dy + dz * dz < sigma2);
     }
 
+    return count;
+  }
+
+  // The contact kernel on the listed pairs found[0, count), into `a` and `alpha`.
+  template <bool Dissipation>
+  void apply_pair_kernel(const std::int32_t* found, std::size_t count, S* a, S* alpha,
+                         S& lost_normal, S& lost_tangential) const {
+    const S* x = particles_.positions().data();
+    const S* v = particles_.velocities().data();
+    const S* w = nullptr;
+    if constexpr (rotates) w = particles_.angular_velocities().data();
+    const std::int32_t* firsts = candidates().firsts().data();
+    const std::int32_t* seconds = candidates().seconds().data();
+    const std::uint8_t* codes = candidates().shift_codes().data();
+    const detail::PairConstants<S> constants(contacts_.sphere, shear(), slab_.diameter);
     for (std::size_t m = 0; m < count; ++m) {
       const Index k = found[m];
       const Index i = firsts[k];
@@ -528,74 +579,140 @@ class TimeSteppedEngine {
     }
   }
 
-  void add_pair_forces() {
-    const Index n = particles_.size();
-    const Index pairs = candidates().pair_count();
-    S* a = particles_.forces().data();
-    S* alpha = nullptr;
-    if constexpr (rotates) alpha = particles_.torques().data();
+  // What a step does after the spheres moved: the forces, then the kick (and the next drift),
+  // split among the threads. Thread t takes an equal run of listed pairs and writes into its
+  // own buffer (thread 0 into the store), so no two threads touch one force; after a barrier,
+  // each thread takes an equal run of spheres, sums the buffers into them in thread order, adds
+  // the plate forces and kicks them. The result is the same for any schedule.
+  template <bool Record, int Kick>
+  void force_pass() {
     if (threads_ == 1) {
-      S lost_normal = 0;
-      S lost_tangential = 0;
-      add_pair_forces_range<probing>(0, pairs, touching_, a, alpha, lost_normal, lost_tangential);
-      pair_lost_normal_ = lost_normal;
-      pair_lost_tangential_ = lost_tangential;
+      SphereTally& tally = tallies_[0];
+      tally.touching_pairs = find_touching(0, candidates().pair_count(), touching_);
+      S* alpha = nullptr;
+      if constexpr (rotates) alpha = particles_.torques().data();
+      tally.pair_lost_normal = 0;
+      tally.pair_lost_tangential = 0;
+      apply_pair_kernel<probing>(touching_.data(), tally.touching_pairs,
+                                 particles_.forces().data(), alpha, tally.pair_lost_normal,
+                                 tally.pair_lost_tangential);
+      sphere_phase<Record, Kick>(0, particles_.size(), tally);
       return;
     }
 #if defined(_OPENMP)
-    // Each thread takes an equal run of listed pairs and writes into its own buffer (thread 0
-    // into the store), so no two threads touch one force; add_plate_forces sums the buffers.
+    // Three phases, a barrier between each. (1) Thread t searches an equal run of listed pairs
+    // for contacts. (2) The contacts found are shared out equally, whoever found them: they
+    // cluster where the layer is dense, and the kernel is the costly part. Thread t writes into
+    // its own buffer (thread 0 into the store), so no two threads touch one force. (3) Thread t
+    // takes an equal run of spheres, sums the buffers into them in thread order, adds the plate
+    // forces and kicks them. The result is the same for any schedule.
 #pragma omp parallel num_threads(threads_)
     {
       const int t = omp_get_thread_num();
-      const Index begin = pairs * t / threads_;
-      const Index end = pairs * (t + 1) / threads_;
-      S* ta = a;
-      S* talpha = alpha;
-      std::vector<std::int32_t>* scratch = &touching_;
-      if (t > 0) {
-        ForceBuffer& buffer = buffers_[std::size_t(t - 1)];
-        buffer.force.setZero(3, n);
-        ta = buffer.force.data();
-        if constexpr (rotates) {
-          buffer.spin_up.setZero(3, n);
-          talpha = buffer.spin_up.data();
-        }
-        scratch = &buffer.touching;
-      }
-      S lost_normal = 0;
-      S lost_tangential = 0;
-      add_pair_forces_range<probing>(begin, end, *scratch, ta, talpha, lost_normal,
-                                     lost_tangential);
-      if (t > 0) {
-        buffers_[std::size_t(t - 1)].dissipated_normal = lost_normal;
-        buffers_[std::size_t(t - 1)].dissipated_tangential = lost_tangential;
-      } else {
-        pair_lost_normal_ = lost_normal;
-        pair_lost_tangential_ = lost_tangential;
-      }
-    }
-    for (const ForceBuffer& buffer : buffers_) {
-      pair_lost_normal_ += buffer.dissipated_normal;
-      pair_lost_tangential_ += buffer.dissipated_tangential;
+      const Index pairs = candidates().pair_count();
+      std::vector<std::int32_t>& found = t == 0 ? touching_ : buffers_[std::size_t(t - 1)].touching;
+      tallies_[std::size_t(t)].touching_pairs =
+          find_touching(pairs * t / threads_, pairs * (t + 1) / threads_, found);
+#pragma omp barrier
+      pair_share(t);
+#pragma omp barrier
+      const Index n = particles_.size();
+      sphere_phase<Record, Kick>(n * t / threads_, n * (t + 1) / threads_,
+                                 tallies_[std::size_t(t)]);
     }
 #endif
   }
 
-  // The other threads' buffers summed in, then the plate forces; when `Record`, the work each
-  // plate does goes to the probe and the accounts. A sphere found beyond a plate stops the run
-  // loudly.
-  template <bool Record>
-  void add_plate_forces() {
-    for (ForceBuffer& buffer : buffers_) {
-      particles_.forces() += buffer.force;
-      if constexpr (rotates) particles_.torques() += buffer.spin_up;
-    }
+  // Thread t's equal share of all contacts found, taken from the threads' lists in order.
+  void pair_share(int t) {
     const Index n = particles_.size();
-    const S* x = particles_.positions().data();
-    const S* v = particles_.velocities().data();
     S* a = particles_.forces().data();
-    const S* w = nullptr;
+    S* alpha = nullptr;
+    if constexpr (rotates) alpha = particles_.torques().data();
+    if (t > 0) {
+      // Zeroed by the sphere phase of the step before, each thread its own spheres.
+      ForceBuffer& buffer = buffers_[std::size_t(t - 1)];
+      a = buffer.force.data();
+      if constexpr (rotates) alpha = buffer.spin_up.data();
+    }
+    (void)n;
+    std::size_t total = 0;
+    for (const SphereTally& tally : tallies_) total += tally.touching_pairs;
+    const std::size_t begin = total * std::size_t(t) / std::size_t(threads_);
+    const std::size_t end = total * std::size_t(t + 1) / std::size_t(threads_);
+    SphereTally& mine = tallies_[std::size_t(t)];
+    mine.pair_lost_normal = 0;
+    mine.pair_lost_tangential = 0;
+    std::size_t offset = 0;  // where list `owner` starts in the concatenation
+    for (int owner = 0; owner < threads_; ++owner) {
+      const std::size_t size = tallies_[std::size_t(owner)].touching_pairs;
+      const std::size_t from = std::max(begin, offset);
+      const std::size_t to = std::min(end, offset + size);
+      if (from < to) {
+        const std::vector<std::int32_t>& found =
+            owner == 0 ? touching_ : buffers_[std::size_t(owner - 1)].touching;
+        apply_pair_kernel<probing>(found.data() + (from - offset), to - from, a, alpha,
+                                   mine.pair_lost_normal, mine.pair_lost_tangential);
+      }
+      offset += size;
+    }
+  }
+
+  // After a force pass: a sphere beyond a plate stops the run; the threads' findings are
+  // combined in thread order (the probe hears the spheres in index order, as with one thread).
+  template <bool Record>
+  void settle_tallies(bool moved) {
+    for (const SphereTally& tally : tallies_) {
+      if (tally.escaped) throw_escaped();
+    }
+    if (moved) {
+      moved_beyond_skin_ = false;
+      moved_beyond_margin_ = false;
+      for (const SphereTally& tally : tallies_) {
+        moved_beyond_skin_ = moved_beyond_skin_ || tally.moved_beyond_skin;
+        moved_beyond_margin_ = moved_beyond_margin_ || tally.moved_beyond_margin;
+      }
+    }
+    if constexpr (Record) {
+      for (SphereTally& tally : tallies_) {
+        for (const PlateRecord& record : tally.records) {
+          probe_.add_plate_work(record.position, record.plate, record.work);
+        }
+        tally.records.clear();
+        accounts_.plate_work[0] += tally.work[0];
+        accounts_.plate_work[1] += tally.work[1];
+        accounts_.drive_work += tally.drive;
+        accounts_.dissipated_plate_normal += tally.lost_normal;
+        accounts_.dissipated_plate_tangential += tally.lost_tangential;
+        accounts_.dissipated_pair_normal += tally.pair_lost_normal * dt_;
+        accounts_.dissipated_pair_tangential += tally.pair_lost_tangential * dt_;
+      }
+      probe_.end_step(dt_);
+    }
+  }
+
+  // Spheres [begin, end): the other threads' buffers summed in, the plate forces added, then by
+  // `Kick` nothing, half a kick (the end of a run), or a full kick and the next drift with its
+  // displacement checks. When `Record`, the work each plate does goes to the tally.
+  template <bool Record, int Kick>
+  void sphere_phase(Index begin, Index end, SphereTally& tally) {
+    // The buffers are summed in and cleared for the next step here, where each thread works
+    // on its own spheres, rather than cleared whole by their owners on the critical path.
+    for (ForceBuffer& buffer : buffers_) {
+      particles_.forces().middleCols(begin, end - begin) +=
+          buffer.force.middleCols(begin, end - begin);
+      buffer.force.middleCols(begin, end - begin).setZero();
+      if constexpr (rotates) {
+        particles_.torques().middleCols(begin, end - begin) +=
+            buffer.spin_up.middleCols(begin, end - begin);
+        buffer.spin_up.middleCols(begin, end - begin).setZero();
+      }
+    }
+    const Index n = end - begin;
+    S* x = particles_.positions().data();
+    S* v = particles_.velocities().data();
+    S* a = particles_.forces().data();
+    S* w = nullptr;
     S* alpha = nullptr;
     if constexpr (rotates) {
       w = particles_.angular_velocities().data();
@@ -621,19 +738,19 @@ class TimeSteppedEngine {
     // separate loop writing a flag per sphere, which vectorises, and the collection reads the
     // flags; without (plain SSE2) GCC keeps that loop scalar, and one scan that tests and
     // collects is cheaper.
-    plate_touching_.resize(std::size_t(n));
-    std::int32_t* found = plate_touching_.data();
+    tally.touching.resize(std::size_t(n));
+    std::int32_t* found = tally.touching.data();
     std::size_t count = 0;
 #if defined(__AVX2__)
-    plate_flags_.resize(std::size_t(n));
-    flag_plate_contacts(n, x, plate_flags_.data(), radius, bottom, top);
-    const std::uint8_t* flags = plate_flags_.data();
+    tally.flags.resize(std::size_t(n));
+    flag_plate_contacts(n, x + 3 * begin, tally.flags.data(), radius, bottom, top);
+    const std::uint8_t* flags = tally.flags.data();
     for (Index i = 0; i < n; ++i) {
-      found[count] = std::int32_t(i);
+      found[count] = std::int32_t(begin + i);
       count += flags[i];
     }
 #else
-    for (Index i = 0; i < n; ++i) {
+    for (Index i = begin; i < end; ++i) {
       const S z = x[3 * i + 2];
       const S low = radius - (z - bottom);
       const S high = z + radius - top;
@@ -675,24 +792,46 @@ class TimeSteppedEngine {
         }
         const S done = p * dt_;
         work[plate] += done;
-        probe_.add_plate_work(Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done);
+        if (threads_ == 1) {
+          probe_.add_plate_work(Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done);
+        } else {
+          tally.records.push_back({Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done});
+        }
         drive += contact.force[2] * plate_speed * dt_;
         lost_normal += contact.dissipated_normal * dt_;
         if constexpr (shears) lost_tangential += contact.dissipated_tangential * dt_;
       }
     }
-    if (escaped) throw_escaped();
+    tally.escaped = escaped;
     if constexpr (Record) {
-      probe_.end_step(dt_);
-      accounts_.plate_work[0] += work[0];
-      accounts_.plate_work[1] += work[1];
-      accounts_.drive_work += drive;
-      accounts_.dissipated_plate_normal += lost_normal;
-      accounts_.dissipated_plate_tangential += lost_tangential;
-      accounts_.dissipated_pair_normal += pair_lost_normal_ * dt_;
-      accounts_.dissipated_pair_tangential += pair_lost_tangential_ * dt_;
+      tally.work[0] = work[0];
+      tally.work[1] = work[1];
+      tally.drive = drive;
+      tally.lost_normal = lost_normal;
+      tally.lost_tangential = lost_tangential;
     } else {
       (void)half;
+    }
+    if constexpr (Kick != no_kick) {
+      const S h = Kick == half_kick ? half : dt_;
+      S fall = S(0);
+      if constexpr (has_gravity) fall = h * gravity_.acceleration;
+      if constexpr (Kick == half_kick) {
+        kick_pass(n, v + 3 * begin, a + 3 * begin, w ? w + 3 * begin : nullptr,
+                  alpha ? alpha + 3 * begin : nullptr, h, fall);
+      } else {
+        kick_drift_pass(n, x + 3 * begin, v + 3 * begin, a + 3 * begin,
+                        w ? w + 3 * begin : nullptr, alpha ? alpha + 3 * begin : nullptr, h, dt_,
+                        fall);
+        const S* then = list_.reference_positions().data() + 3 * begin;
+        const std::array<bool, 2> moved = moved_beyond(
+            n, x + 3 * begin, then,
+            use_near_ ? near_.reference_positions().data() + 3 * begin : then,
+            list_.rebuild_trigger2(),
+            use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity());
+        tally.moved_beyond_skin = moved[0];
+        tally.moved_beyond_margin = moved[1];
+      }
     }
   }
 
@@ -737,17 +876,14 @@ class TimeSteppedEngine {
                                                  detail::NoAccounts>
       accounts_{};
   std::vector<ForceBuffer> buffers_;
+  std::vector<SphereTally> tallies_;
   std::vector<std::int32_t> touching_;  // scratch: the listed pairs in contact this step
-  std::vector<std::int32_t> plate_touching_;  // scratch: the spheres touching a plate
-  std::vector<std::uint8_t> plate_flags_;     // scratch: 1 for a sphere touching a plate
   S dt_ = 0;
   S time_ = 0;
   Index steps_ = 0;
   int threads_ = 1;
   bool moved_beyond_skin_ = false;
   bool moved_beyond_margin_ = false;
-  S pair_lost_normal_ = 0;
-  S pair_lost_tangential_ = 0;
 };
 
 }  // namespace granlayer

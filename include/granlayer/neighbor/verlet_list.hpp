@@ -9,6 +9,7 @@
 /// the separation; positions must therefore not be wrapped between rebuilds.
 
 #include <algorithm>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -18,6 +19,10 @@
 #include "granlayer/core/types.hpp"
 #include "granlayer/geometry/concepts.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 namespace granlayer {
 
@@ -106,51 +111,30 @@ class VerletList {
   /// Lists the pairs of `outer` (a list with at least this list's range) that are within this
   /// list's range now: much cheaper than a rebuild from cells. Valid as long as `outer` is: a
   /// pair missing from `outer` cannot come within the cutoff before `outer` needs a rebuild.
-  void rebuild_from(const VerletList& outer, const Matrix3X<S>& positions) {
+  /// `threads` > 1 (with OpenMP) splits the work: each thread compacts an equal run of `outer`.
+  void rebuild_from(const VerletList& outer, const Matrix3X<S>& positions, int threads = 1) {
     reference_ = positions;
     const std::size_t total = outer.firsts_.size();
     const auto plain = static_cast<std::size_t>(outer.unshifted_count_);
+#if defined(_OPENMP)
+    if (threads > 1) {
+      rebuild_from_in_parallel(outer, positions, threads);
+      ++builds_;
+      return;
+    }
+#else
+    (void)threads;
+#endif
     firsts_.resize(total);
     seconds_.resize(total);
     shift_codes_.resize(total);
-    // Raw pointers and values read before anything is written: through the vectors, every
-    // store (a byte store may alias anything) made the compiler reload what it had read.
-    const S* x = positions.data();
-    const std::int32_t* from_first = outer.firsts_.data();
-    const std::int32_t* from_second = outer.seconds_.data();
-    const std::uint8_t* from_code = outer.shift_codes_.data();
-    std::int32_t* first = firsts_.data();
-    std::int32_t* second = seconds_.data();
-    std::uint8_t* code = shift_codes_.data();
-    const S range2 = range2_;
-    // Branch-free compaction: each pair is written, and kept by advancing the cursor. The
-    // unshifted pairs need no shift, and their code is known.
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < plain; ++k) {
-      const std::int32_t i = from_first[k];
-      const std::int32_t j = from_second[k];
-      const S dx = x[3 * i] - x[3 * j];
-      const S dy = x[3 * i + 1] - x[3 * j + 1];
-      const S dz = x[3 * i + 2] - x[3 * j + 2];
-      first[kept] = i;
-      second[kept] = j;
-      kept += std::size_t(dx * dx + dy * dy + dz * dz < range2);
-    }
+    std::size_t kept =
+        compact</*shifted=*/false>(outer, positions.data(), 0, plain, firsts_.data(),
+                                   seconds_.data(), shift_codes_.data());
     unshifted_count_ = Index(kept);
-    std::fill(code, code + kept, static_cast<std::uint8_t>(unshifted_code));
-    for (std::size_t k = plain; k < total; ++k) {
-      const std::int32_t i = from_first[k];
-      const std::int32_t j = from_second[k];
-      const std::uint8_t c = from_code[k];
-      const Vec3<S>& shift = shifts_[c];
-      const S dx = x[3 * i] - x[3 * j] + shift[0];
-      const S dy = x[3 * i + 1] - x[3 * j + 1] + shift[1];
-      const S dz = x[3 * i + 2] - x[3 * j + 2] + shift[2];
-      first[kept] = i;
-      second[kept] = j;
-      code[kept] = c;
-      kept += std::size_t(dx * dx + dy * dy + dz * dz < range2);
-    }
+    kept += compact</*shifted=*/true>(outer, positions.data(), plain, total,
+                                      firsts_.data() + kept, seconds_.data() + kept,
+                                      shift_codes_.data() + kept);
     firsts_.resize(kept);
     seconds_.resize(kept);
     shift_codes_.resize(kept);
@@ -206,6 +190,87 @@ class VerletList {
   [[nodiscard]] Index builds() const { return builds_; }
 
  private:
+  // The pairs of outer's entries [begin, end) within range now, written to `first`, `second`
+  // and `code`; returns how many. Branch-free compaction: each pair is written, and kept by
+  // advancing the cursor. Raw pointers, and values read before anything is written: through the
+  // vectors, every store (a byte store may alias anything) made the compiler reload what it had
+  // read. Unshifted pairs (`Shifted` false) need no shift, and their code is known.
+  template <bool Shifted>
+  std::size_t compact(const VerletList& outer, const S* x, std::size_t begin, std::size_t end,
+                      std::int32_t* first, std::int32_t* second, std::uint8_t* code) const {
+    const std::int32_t* from_first = outer.firsts_.data();
+    const std::int32_t* from_second = outer.seconds_.data();
+    const std::uint8_t* from_code = outer.shift_codes_.data();
+    const S range2 = range2_;
+    std::size_t kept = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::int32_t i = from_first[k];
+      const std::int32_t j = from_second[k];
+      S dx = x[3 * i] - x[3 * j];
+      S dy = x[3 * i + 1] - x[3 * j + 1];
+      S dz = x[3 * i + 2] - x[3 * j + 2];
+      std::uint8_t c = static_cast<std::uint8_t>(unshifted_code);
+      if constexpr (Shifted) {
+        c = from_code[k];
+        const Vec3<S>& shift = shifts_[c];
+        dx += shift[0];
+        dy += shift[1];
+        dz += shift[2];
+      }
+      first[kept] = i;
+      second[kept] = j;
+      code[kept] = c;
+      kept += std::size_t(dx * dx + dy * dy + dz * dz < range2);
+    }
+    return kept;
+  }
+
+#if defined(_OPENMP)
+  // Each thread compacts an equal run of `outer` into scratch, unshifted pairs before shifted
+  // ones; the runs are then joined in order, all unshifted runs first, so the list is the one
+  // a single thread builds.
+  void rebuild_from_in_parallel(const VerletList& outer, const Matrix3X<S>& positions,
+                                int threads) {
+    const std::size_t total = outer.firsts_.size();
+    const auto plain = static_cast<std::size_t>(outer.unshifted_count_);
+    scratch_firsts_.resize(total);
+    scratch_seconds_.resize(total);
+    scratch_codes_.resize(total);
+    // Per thread: where its run starts, how many unshifted and how many shifted pairs it kept.
+    std::vector<std::array<std::size_t, 3>> runs(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+    {
+      const auto t = std::size_t(omp_get_thread_num());
+      const std::size_t begin = total * t / std::size_t(threads);
+      const std::size_t end = total * (t + 1) / std::size_t(threads);
+      const std::size_t split = std::clamp(plain, begin, end);
+      const std::size_t unshifted =
+          compact<false>(outer, positions.data(), begin, split, scratch_firsts_.data() + begin,
+                         scratch_seconds_.data() + begin, scratch_codes_.data() + begin);
+      const std::size_t at = begin + unshifted;
+      const std::size_t shifted =
+          compact<true>(outer, positions.data(), split, end, scratch_firsts_.data() + at,
+                        scratch_seconds_.data() + at, scratch_codes_.data() + at);
+      runs[t] = {begin, unshifted, shifted};
+    }
+    std::size_t kept = 0;
+    for (const auto& run : runs) kept += run[1] + run[2];
+    firsts_.resize(kept);
+    seconds_.resize(kept);
+    shift_codes_.resize(kept);
+    std::size_t cursor = 0;
+    const auto copy = [&](std::size_t from, std::size_t count) {
+      std::copy_n(scratch_firsts_.data() + from, count, firsts_.data() + cursor);
+      std::copy_n(scratch_seconds_.data() + from, count, seconds_.data() + cursor);
+      std::copy_n(scratch_codes_.data() + from, count, shift_codes_.data() + cursor);
+      cursor += count;
+    };
+    for (const auto& run : runs) copy(run[0], run[1]);
+    unshifted_count_ = Index(cursor);
+    for (const auto& run : runs) copy(run[0] + run[1], run[2]);
+  }
+#endif
+
   struct ShiftedPair {
     std::int32_t i;
     std::int32_t j;
@@ -230,6 +295,9 @@ class VerletList {
   std::vector<std::int32_t> seconds_;
   std::vector<std::uint8_t> shift_codes_;
   std::vector<ShiftedPair> shifted_;
+  std::vector<std::int32_t> scratch_firsts_;  // parallel rebuild_from: the threads' runs
+  std::vector<std::int32_t> scratch_seconds_;
+  std::vector<std::uint8_t> scratch_codes_;
   Index unshifted_count_ = 0;
   Index builds_ = 0;
 };
