@@ -47,14 +47,21 @@ if(PROJECT_IS_TOP_LEVEL)
   target_compile_options(granlayer_warnings INTERFACE
     $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
 
-  # The soft-sphere engine's force loop uses OpenMP threads where the compiler offers them; the
-  # library itself never requires it (consumers link OpenMP::OpenMP_CXX to get threads).
+  # What our own programs (tests, benchmarks, examples) link on top of the library. The
+  # soft-sphere engine uses OpenMP threads where the compiler offers them; the library itself
+  # never requires it (consumers link OpenMP::OpenMP_CXX to get threads).
   option(GRANLAYER_WITH_OPENMP "Build tests, benchmarks and examples with OpenMP threads" ON)
-  add_library(granlayer_threads INTERFACE)
+  add_library(granlayer_programs INTERFACE)
+  # Our own programs may be tuned for the CPU they are built on (the `native` preset); the
+  # library target never carries such flags, so consumers choose their own.
+  option(GRANLAYER_NATIVE "Build tests, benchmarks and examples with -march=native" OFF)
+  if(GRANLAYER_NATIVE)
+    target_compile_options(granlayer_programs INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+  endif()
   if(GRANLAYER_WITH_OPENMP)
     find_package(OpenMP COMPONENTS CXX)
     if(OpenMP_CXX_FOUND)
-      target_link_libraries(granlayer_threads INTERFACE OpenMP::OpenMP_CXX)
+      target_link_libraries(granlayer_programs INTERFACE OpenMP::OpenMP_CXX)
     endif()
   endif()
 

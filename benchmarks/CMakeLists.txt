@@ -13,7 +13,7 @@ function(granlayer_benchmark topic)
   endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE
-    granlayer::granlayer granlayer_warnings granlayer_threads benchmark::benchmark)
+    granlayer::granlayer granlayer_warnings granlayer_programs benchmark::benchmark)
   if(GRANLAYER_BUILD_TESTS)
     add_test(NAME benchmark.${topic}
       COMMAND ${name} --benchmark_min_time=0.001 "--benchmark_filter=${filter}")

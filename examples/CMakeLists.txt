@@ -1,7 +1,7 @@
 # Example programs: each is a narrated tutorial and is also run as a test.
 function(granlayer_example name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE granlayer::granlayer granlayer_warnings granlayer_threads)
+  target_link_libraries(${name} PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs)
   if(GRANLAYER_BUILD_TESTS)
     add_test(NAME example.${name} COMMAND ${name} ${ARGN})
     set_tests_properties(example.${name} PROPERTIES LABELS example)
@@ -15,10 +15,11 @@ granlayer_example(granlayer-tutorial-02 02_soft_time_step.cpp --quick)
 # (Debian libcli11-dev), which only the runners need.
 find_package(CLI11 2.1 REQUIRED)
 add_executable(granlayer-hard granlayer_hard.cpp)
-target_link_libraries(granlayer-hard PRIVATE granlayer::granlayer granlayer_warnings CLI11::CLI11)
+target_link_libraries(granlayer-hard PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
+  CLI11::CLI11)
 install(TARGETS granlayer-hard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(granlayer-soft granlayer_soft.cpp)
-target_link_libraries(granlayer-soft PRIVATE granlayer::granlayer granlayer_warnings granlayer_threads
+target_link_libraries(granlayer-soft PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
   CLI11::CLI11)
 install(TARGETS granlayer-soft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(GRANLAYER_BUILD_TESTS)

@@ -4,7 +4,7 @@ include(Catch)
 # One executable per test folder; Catch2's prebuilt main keeps each rebuild short.
 function(granlayer_test_executable name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE granlayer::granlayer granlayer_warnings granlayer_threads
+  target_link_libraries(${name} PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
     Catch2::Catch2WithMain)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   # Threads that wait by spinning starve each other when tests run side by side on few cores.
