@@ -363,7 +363,7 @@ class TimeSteppedEngine {
   }
 
   // kick(h), then r += v dt and the accumulators zeroed for the next force evaluation, fused
-  // into one pass, then the displacement checks. The arrays outgrow L1, so each separate pass
+  // into one pass with the displacement checks. The arrays outgrow L1, so each separate pass
   // was a trip through L2: the kick, drift, check and zeroing passes had cost a fifth of a
   // step. The same operations in the same order as kick(h) followed by separate passes:
   // bit-identical.
@@ -376,10 +376,14 @@ class TimeSteppedEngine {
     }
     S fall = S(0);
     if constexpr (has_gravity) fall = h * gravity_.acceleration;
-    kick_drift_pass(particles_.size(), particles_.positions().data(),
-                    particles_.velocities().data(), particles_.forces().data(), w, alpha, h, dt_,
-                    fall);
-    check_displacements();
+    const S* then = list_.reference_positions().data();
+    const std::array<bool, 2> moved = kick_drift_pass(
+        particles_.size(), particles_.positions().data(), particles_.velocities().data(),
+        particles_.forces().data(), w, alpha, h, dt_, fall, then,
+        use_near_ ? near_.reference_positions().data() : then, list_.rebuild_trigger2(),
+        use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity());
+    moved_beyond_skin_ = moved[0];
+    moved_beyond_margin_ = moved[1];
   }
 
   // Sets moved_beyond_skin_ and moved_beyond_margin_ from the present positions. Without a
@@ -397,41 +401,71 @@ class TimeSteppedEngine {
   // The loop of kick_drift over the flat arrays, in blocks of four spheres (twelve scalars), so
   // that gravity, which acts on every third scalar, is a fixed pattern within a block and the
   // block vectorises at any SIMD width that divides twelve. x − 0 is x exactly, so the zeros of
-  // the pattern change nothing. A static function on __restrict pointers: GCC vectorises it
-  // this way, not as a member function reading members.
-  static void kick_drift_pass(Index n, S* __restrict x, S* __restrict v, S* __restrict a,
-                              S* __restrict w, S* __restrict alpha, S h, S dt, S fall) {
+  // the pattern change nothing. The displacement checks against both lists' references are done
+  // in the same pass (an integer OR of comparisons, see moved_beyond), which saves a trip through
+  // the positions; returns {moved beyond sqrt(limit), moved beyond sqrt(near_limit)}. A static
+  // function on __restrict pointers: GCC vectorises it this way, not as a member function
+  // reading members. The body is written out twice, for the blocks and for the rest: through a
+  // lambda GCC loses __restrict and checks for aliasing block by block.
+  static std::array<bool, 2> kick_drift_pass(Index n, S* __restrict x, S* __restrict v,
+                                             S* __restrict a, S* __restrict w,
+                                             S* __restrict alpha, S h, S dt, S fall,
+                                             const S* __restrict then,
+                                             const S* __restrict near_then, S limit,
+                                             S near_limit) {
     constexpr int block = 12;
     S pattern[block];
     for (int j = 0; j < block; ++j) pattern[j] = j % 3 == 2 ? fall : S(0);
-    // The body is written out twice, for the blocks and for the rest: through a lambda GCC
-    // loses __restrict and checks for aliasing block by block.
+    int far = 0;
+    int near_far = 0;
     const Index blocks = 3 * n / block;
     for (Index b = 0; b < blocks; ++b) {
+      S d2[block];
+      S e2[block];
       for (int j = 0; j < block; ++j) {
         const Index k = block * b + j;
         S vk = v[k] + h * a[k];
         if constexpr (has_gravity) vk -= pattern[j];
         v[k] = vk;
-        x[k] += dt * vk;
+        const S xk = x[k] + dt * vk;
+        x[k] = xk;
         a[k] = S(0);
         if constexpr (rotates) {
           w[k] += h * alpha[k];
           alpha[k] = S(0);
         }
+        const S dk = xk - then[k];
+        const S ek = xk - near_then[k];
+        d2[j] = dk * dk;
+        e2[j] = ek * ek;
+      }
+      for (int s4 = 0; s4 < 4; ++s4) {
+        far |= int(d2[3 * s4] + d2[3 * s4 + 1] + d2[3 * s4 + 2] > limit);
+        near_far |= int(e2[3 * s4] + e2[3 * s4 + 1] + e2[3 * s4 + 2] > near_limit);
       }
     }
-    for (Index k = block * blocks; k < 3 * n; ++k) {
-      S vk = v[k] + h * a[k];
-      if constexpr (has_gravity) vk -= pattern[k % 3];
-      v[k] = vk;
-      x[k] += dt * vk;
-      a[k] = S(0);
-      if constexpr (rotates) {
-        w[k] += h * alpha[k];
-        alpha[k] = S(0);
+    for (Index i = 4 * blocks; i < n; ++i) {
+      S d2 = 0;
+      S e2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const Index k = 3 * i + c;
+        S vk = v[k] + h * a[k];
+        if constexpr (has_gravity) vk -= pattern[c];
+        v[k] = vk;
+        const S xk = x[k] + dt * vk;
+        x[k] = xk;
+        a[k] = S(0);
+        if constexpr (rotates) {
+          w[k] += h * alpha[k];
+          alpha[k] = S(0);
+        }
+        d2 += (xk - then[k]) * (xk - then[k]);
+        e2 += (xk - near_then[k]) * (xk - near_then[k]);
       }
+      far |= int(d2 > limit);
+      near_far |= int(e2 > near_limit);
     }
+    return {far != 0, near_far != 0};
   }
 
   // v += a h (gravity: `fall` = g h), ω += α h over flat arrays: the half kick ending a run.
@@ -820,12 +854,10 @@ class TimeSteppedEngine {
         kick_pass(n, v + 3 * begin, a + 3 * begin, w ? w + 3 * begin : nullptr,
                   alpha ? alpha + 3 * begin : nullptr, h, fall);
       } else {
-        kick_drift_pass(n, x + 3 * begin, v + 3 * begin, a + 3 * begin,
-                        w ? w + 3 * begin : nullptr, alpha ? alpha + 3 * begin : nullptr, h, dt_,
-                        fall);
         const S* then = list_.reference_positions().data() + 3 * begin;
-        const std::array<bool, 2> moved = moved_beyond(
-            n, x + 3 * begin, then,
+        const std::array<bool, 2> moved = kick_drift_pass(
+            n, x + 3 * begin, v + 3 * begin, a + 3 * begin, w ? w + 3 * begin : nullptr,
+            alpha ? alpha + 3 * begin : nullptr, h, dt_, fall, then,
             use_near_ ? near_.reference_positions().data() + 3 * begin : then,
             list_.rebuild_trigger2(),
             use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity());
