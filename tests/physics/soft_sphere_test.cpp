@@ -273,8 +273,12 @@ TEST_CASE("Plate work balances kinetic, potential and elastic energy and dissipa
     const double e0 = engine.kinetic_energy() + engine.potential_energy();
     const double u0 = engine.pair_elastic_energy();
     const double w0 = engine.plate_elastic_energy();
+    const Index before = engine.steps();
     engine.run_for(0.1);  // six periods
     const auto& accounts = engine.energy_accounts();
+    CHECK(engine.steps() - before == engine.steps_for(0.1));
+    CHECK_THAT(accounts.elapsed, WithinRel(double(engine.steps_for(0.1)) * engine.dt(), 1e-12));
+    CHECK_THAT(accounts.elapsed, WithinRel(engine.probe().elapsed(), 1e-12));
     const double dissipated_pairs =
         accounts.dissipated_pair_normal + accounts.dissipated_pair_tangential;
     const double dissipated_plates =

@@ -73,6 +73,7 @@ struct SoftEnergyAccounts {
   S dissipated_pair_tangential = S(0);
   S dissipated_plate_normal = S(0);
   S dissipated_plate_tangential = S(0);
+  S elapsed = S(0);  ///< Simulated time these sums cover (since the last reset).
 };
 
 namespace detail {
@@ -191,11 +192,15 @@ class TimeSteppedEngine {
     settle_tallies</*record=*/false>(/*moved=*/false);
   }
 
-  /// Advances by at least `duration` (time units): ceil(duration / dt) steps.
-  void run_for(S duration) {
+  /// The number of steps `run_for(duration)` takes: ceil(duration / dt), a step that
+  /// overshoots by less than 1e-9 dt of rounding not counted.
+  [[nodiscard]] Index steps_for(S duration) const {
     require_in_range("duration", duration, S(0), std::numeric_limits<S>::max(), "[0, inf)");
-    run(Index(std::ceil(duration / dt_ - S(1e-9))));
+    return Index(std::ceil(duration / dt_ - S(1e-9)));
   }
+
+  /// Advances by at least `duration` (time units): `steps_for(duration)` steps.
+  void run_for(S duration) { run(steps_for(duration)); }
 
   [[nodiscard]] S time() const { return time_; }
   [[nodiscard]] S dt() const { return dt_; }
@@ -722,6 +727,7 @@ class TimeSteppedEngine {
         accounts_.dissipated_pair_tangential += tally.pair_lost_tangential * dt_;
       }
       probe_.end_step(dt_);
+      accounts_.elapsed += dt_;
     }
   }
 
