@@ -367,40 +367,52 @@ class TimeSteppedEngine {
     if (use_near_) near_.rebuild_from(list_, r, threads_);
   }
 
-  // kick(h), then r += v dt and the accumulators zeroed for the next force evaluation, fused
-  // into one pass with the displacement checks. The arrays outgrow L1, so each separate pass
-  // was a trip through L2: the kick, drift, check and zeroing passes had cost a fifth of a
-  // step. The same operations in the same order as kick(h) followed by separate passes:
-  // bit-identical.
+  // v += a h and ω += α h (gravity included), then r += v dt and the accumulators zeroed for
+  // the next force evaluation, fused into one pass with the displacement checks. The arrays
+  // outgrow L1, so each separate pass was a trip through L2: the kick, drift, check and zeroing
+  // passes had cost a fifth of a step. Bit-identical to separate passes.
   void kick_drift(S h) {
-    S* w = nullptr;
-    S* alpha = nullptr;
-    if constexpr (rotates) {
-      w = particles_.angular_velocities().data();
-      alpha = particles_.torques().data();
-    }
-    S fall = S(0);
-    if constexpr (has_gravity) fall = h * gravity_.acceleration;
-    const S* then = list_.reference_positions().data();
-    const std::array<bool, 2> moved = kick_drift_pass(
-        particles_.size(), particles_.positions().data(), particles_.velocities().data(),
-        particles_.forces().data(), w, alpha, h, dt_, fall, then,
-        use_near_ ? near_.reference_positions().data() : then, list_.rebuild_trigger2(),
-        use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity());
+    const std::array<bool, 2> moved = kick_drift_range(0, particles_.size(), h);
     moved_beyond_skin_ = moved[0];
     moved_beyond_margin_ = moved[1];
   }
 
-  // Sets moved_beyond_skin_ and moved_beyond_margin_ from the present positions. Without a
-  // near list its test runs against the outer reference with no limit: never true.
+  // kick_drift on spheres [begin, end); returns whether one of them moved beyond the outer
+  // list's trigger, and beyond the near list's.
+  std::array<bool, 2> kick_drift_range(Index begin, Index end, S h) {
+    S* w = nullptr;
+    S* alpha = nullptr;
+    if constexpr (rotates) {
+      w = particles_.angular_velocities().data() + 3 * begin;
+      alpha = particles_.torques().data() + 3 * begin;
+    }
+    S fall = S(0);
+    if constexpr (has_gravity) fall = h * gravity_.acceleration;
+    return kick_drift_pass(end - begin, particles_.positions().data() + 3 * begin,
+                           particles_.velocities().data() + 3 * begin,
+                           particles_.forces().data() + 3 * begin, w, alpha, h, dt_, fall,
+                           list_.reference_positions().data() + 3 * begin,
+                           near_reference() + 3 * begin, list_.rebuild_trigger2(),
+                           near_trigger2());
+  }
+
+  // Sets moved_beyond_skin_ and moved_beyond_margin_ from the present positions.
   void check_displacements() {
-    const S* then = list_.reference_positions().data();
-    const std::array<bool, 2> moved = moved_beyond(
-        particles_.size(), particles_.positions().data(), then,
-        use_near_ ? near_.reference_positions().data() : then, list_.rebuild_trigger2(),
-        use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity());
+    const std::array<bool, 2> moved =
+        moved_beyond(particles_.size(), particles_.positions().data(),
+                     list_.reference_positions().data(), near_reference(),
+                     list_.rebuild_trigger2(), near_trigger2());
     moved_beyond_skin_ = moved[0];
     moved_beyond_margin_ = moved[1];
+  }
+
+  // What the near-list test compares with. Without a near list it runs against the outer
+  // reference with no limit: never true.
+  [[nodiscard]] const S* near_reference() const {
+    return use_near_ ? near_.reference_positions().data() : list_.reference_positions().data();
+  }
+  [[nodiscard]] S near_trigger2() const {
+    return use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity();
   }
 
   // The loop of kick_drift over the flat arrays, in blocks of four spheres (twelve scalars), so
@@ -854,19 +866,13 @@ class TimeSteppedEngine {
     }
     if constexpr (Kick != no_kick) {
       const S h = Kick == half_kick ? half : dt_;
-      S fall = S(0);
-      if constexpr (has_gravity) fall = h * gravity_.acceleration;
       if constexpr (Kick == half_kick) {
+        S fall = S(0);
+        if constexpr (has_gravity) fall = h * gravity_.acceleration;
         kick_pass(n, v + 3 * begin, a + 3 * begin, w ? w + 3 * begin : nullptr,
                   alpha ? alpha + 3 * begin : nullptr, h, fall);
       } else {
-        const S* then = list_.reference_positions().data() + 3 * begin;
-        const std::array<bool, 2> moved = kick_drift_pass(
-            n, x + 3 * begin, v + 3 * begin, a + 3 * begin, w ? w + 3 * begin : nullptr,
-            alpha ? alpha + 3 * begin : nullptr, h, dt_, fall, then,
-            use_near_ ? near_.reference_positions().data() + 3 * begin : then,
-            list_.rebuild_trigger2(),
-            use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity());
+        const std::array<bool, 2> moved = kick_drift_range(begin, end, h);
         tally.moved_beyond_skin = moved[0];
         tally.moved_beyond_margin = moved[1];
       }
