@@ -22,6 +22,12 @@ add_executable(granlayer-soft granlayer_soft.cpp)
 target_link_libraries(granlayer-soft PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
   CLI11::CLI11)
 install(TARGETS granlayer-soft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# granlayer-sweep runs its points on threads of its own (one engine each, no OpenMP).
+find_package(Threads REQUIRED)
+add_executable(granlayer-sweep granlayer_sweep.cpp)
+target_link_libraries(granlayer-sweep PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
+  CLI11::CLI11 Threads::Threads)
+install(TARGETS granlayer-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(GRANLAYER_BUILD_TESTS)
   add_test(NAME runner.hard.slab COMMAND granlayer-hard --n 300 --density 0.7 --collisions 20000 --json)
   add_test(NAME runner.hard.periodic
@@ -65,6 +71,29 @@ if(GRANLAYER_BUILD_TESTS)
     runner.hard.hot_wall_sink runner.hard.refuses_forcing_without_dissipation
     runner.hard.refuses_sink_without_forcing runner.hard.refuses_hot_wall_without_plates
     PROPERTIES LABELS runner)
+endif()
+
+# granlayer-sweep: a restart after a kill, a failing point among good ones, shards; and refusals.
+if(GRANLAYER_BUILD_TESTS)
+  add_test(NAME runner.sweep.restart_failure_shards
+    COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:granlayer-sweep>
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_checks
+      -P ${PROJECT_SOURCE_DIR}/tests/programs/sweep_checks.cmake)
+  add_test(NAME runner.sweep.dry_run
+    COMMAND granlayer-sweep --density 0.70:0.80:0.05 --e 0.9,0.95 --forcing global-kick,hot-wall --dry-run)
+  # e outermost, density innermost; the point columns resolved (N from L = 40 and ρ, tc 1e-5
+  # for inelastic collisions, collision counts from the per-sphere defaults 20 and 100).
+  set_tests_properties(runner.sweep.dry_run PROPERTIES PASS_REGULAR_EXPRESSION
+    "12 points[^\n]*\nslab,1960,40,1.75,0.7,0.9,0.9,global-kick,inelastic,0.1,1,1,list,0.2,1e-05,39200,196000\n.*\nslab,2240,40,1.75,0.8,0.95,0.95,hot-wall,inelastic,0.1,1,1,list,0.2,1e-05,44800,224000\n$")
+  add_test(NAME runner.sweep.refuses_contradiction
+    COMMAND granlayer-sweep --density 0.7 --forcing none,global-kick --out unused.csv)
+  set_tests_properties(runner.sweep.refuses_contradiction PROPERTIES PASS_REGULAR_EXPRESSION
+    "forcing=global-kick dissipation=inelastic is refused: [^\n]*heats without bound")
+  add_test(NAME runner.sweep.refuses_bad_range COMMAND granlayer-sweep --density 0.7:0.8:0.03 --out unused.csv)
+  set_tests_properties(runner.sweep.refuses_bad_range PROPERTIES PASS_REGULAR_EXPRESSION
+    "--density: STOP - START must be a whole number of STEPs")
+  set_tests_properties(runner.sweep.restart_failure_shards runner.sweep.dry_run
+    runner.sweep.refuses_contradiction runner.sweep.refuses_bad_range PROPERTIES LABELS runner)
 endif()
 
 # granlayer-soft: short runs of the vibrated layer (150 spheres, a few hundred steps each).

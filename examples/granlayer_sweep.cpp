@@ -1,0 +1,308 @@
+// granlayer-sweep: runs a list of event-driven scenes (density × e × forcing × dissipation × kick
+// × seed) and writes one CSV row per point; then fits the coexistence windows.
+//
+//   granlayer-sweep --density 0.70:0.82:0.01 --out elastic.csv --fit-out elastic_fit.csv
+//   granlayer-sweep --density 0.72:0.86:0.01 --e 0.9 --seed 1,2 --out driven.csv
+//                   --forcing global-kick,local-kick,hot-wall
+//   granlayer-sweep --fit-only elastic.csv driven.csv --fit-out windows.csv
+//
+// Every point is an independent run of hard_scene.hpp (granlayer-hard runs one with the same
+// flags and the same defaults, except that here the box side defaults to the paper's L = 40σ).
+// Points run in parallel, one per thread (--jobs). A point that fails is reported and the others
+// go on; a sweep that is stopped and started again with the same --out skips the points already
+// in the file. --shard K/M takes every M-th point from the K-th (0-based): the M tasks of a batch
+// job array write their own files, which `--fit-only` reads together.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_checks.hpp"
+#include "hard_scene.hpp"
+#include "sweep_file.hpp"
+#include "sweep_fit.hpp"
+#include "sweep_points.hpp"
+
+using namespace granlayer;
+using namespace granlayer::programs;
+
+namespace {
+
+struct SweepRequest {
+  HardScene base;
+  std::string densities, restitutions = "1", wall_restitutions, forcings = "none",
+                         dissipations = "inelastic", kicks, seeds = "1";
+};
+
+std::vector<std::string> parse_word_list(const std::string& flag, const std::string& text,
+                                         const std::vector<std::string>& allowed) {
+  std::vector<std::string> words = split_fields(text);
+  for (const std::string& word : words) {
+    if (std::find(allowed.begin(), allowed.end(), word) == allowed.end()) {
+      std::string list;
+      for (const std::string& a : allowed) {
+        if (!list.empty()) list += ", ";
+        list += a;
+      }
+      throw ParameterError(flag, flag + ": '" + word + "' is not one of " + list);
+    }
+  }
+  return words;
+}
+
+std::vector<double> parse_in_range(const std::string& flag, const std::string& text, double lo,
+                                   double hi, bool lo_open) {
+  std::vector<double> values = parse_number_list(flag, text);
+  for (const double value : values) {
+    if (value > hi || value < lo || (lo_open && value == lo)) {
+      throw ParameterError(flag, flag + ": value " + csv_number(value) + " is outside " +
+                                     (lo_open ? "(" : "[") + csv_number(lo) + ", " + csv_number(hi) + "]");
+    }
+  }
+  return values;
+}
+
+// The product of the lists, each point resolved (and so checked) before anything runs.
+std::vector<HardScene> expand(const SweepRequest& request) {
+  const std::vector<double> densities = parse_in_range("--density", request.densities, 0, 1.5, true);
+  const std::vector<double> es = parse_in_range("--e", request.restitutions, 0, 1, true);
+  const std::vector<double> e_walls =
+      request.wall_restitutions.empty() ? std::vector<double>{}
+                                        : parse_in_range("--e-wall", request.wall_restitutions, 0, 1, true);
+  const std::vector<std::string> forcings = parse_word_list(
+      "--forcing", request.forcings, {"none", "global-kick", "local-kick", "hot-wall"});
+  const std::vector<std::string> dissipations =
+      parse_word_list("--dissipation", request.dissipations, {"inelastic", "global-sink"});
+  const std::vector<double> kicks = request.kicks.empty()
+                                        ? std::vector<double>{0.1}
+                                        : parse_in_range("--kick", request.kicks, 0, 1e6, true);
+  std::vector<std::uint64_t> seeds;
+  for (const double seed : parse_in_range("--seed", request.seeds, 0, 9.0e15, false)) {
+    if (seed != std::floor(seed)) throw ParameterError("--seed", "--seed: " + csv_number(seed) + " is not a whole number");
+    seeds.push_back(std::uint64_t(seed));
+  }
+  std::vector<HardScene> points;
+  for (const double e : es) {
+    for (const double e_wall : e_walls.empty() ? std::vector<double>{e} : e_walls) {
+      for (const std::string& forcing : forcings) {
+        for (const std::string& dissipation : dissipations) {
+          // The kick list applies to driven points; an undriven one has no kick.
+          for (const double kick : forcing == "none" ? std::vector<double>{0} : kicks) {
+            for (const std::uint64_t seed : seeds) {
+              for (const double density : densities) {
+                HardScene point = request.base;
+                point.density = density;
+                point.e = e;
+                point.e_wall = e_wall;
+                point.forcing = forcing;
+                point.dissipation = dissipation;
+                if (forcing != "none") point.kick = kick;
+                point.seed = seed;
+                try {
+                  points.push_back(resolve(point));
+                } catch (const std::exception& why) {
+                  throw ParameterError("point", "the point density=" + csv_number(density) +
+                                                    " e=" + csv_number(e) + " e_wall=" + csv_number(e_wall) +
+                                                    " forcing=" + forcing + " dissipation=" + dissipation +
+                                                    " is refused: " + why.what());
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  return points;
+}
+
+std::string describe(const HardScene& p) {
+  std::string text = "density=" + csv_number(p.density) + " e=" + csv_number(p.e);
+  if (p.wall_restitution() != p.e) text += " e_wall=" + csv_number(p.wall_restitution());
+  if (p.forcing != "none") text += " " + p.forcing + "/" + p.dissipation + " kick=" + csv_number(*p.kick);
+  return text + " seed=" + std::to_string(p.seed);
+}
+
+struct Shard {
+  long index = 0, count = 1;
+};
+
+Shard parse_shard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  Shard shard;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(text);
+    std::size_t used = 0;
+    shard.index = std::stol(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument(text);
+    shard.count = std::stol(text.substr(slash + 1), &used);
+    if (used != text.size() - slash - 1) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    throw ParameterError("--shard", "--shard: expected K/M (two whole numbers), got '" + text + "'");
+  }
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
+    throw ParameterError("--shard", "--shard K/M needs M >= 1 and 0 <= K < M, got '" + text + "'");
+  }
+  return shard;
+}
+
+// Runs the points not yet in the file, `jobs` at a time; returns how many failed.
+int run_points(const std::vector<HardScene>& todo, SweepWriter& writer, int jobs) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> failed{0}, finished{0};
+  std::mutex log;
+  auto work = [&] {
+    for (std::size_t k = next++; k < todo.size(); k = next++) {
+      const HardScene& point = todo[k];
+      std::string line;
+      try {
+        const HardResults results = run_scene(point);
+        writer.append(csv_row(point, results));
+        char summary[160];
+        std::snprintf(summary, sizeof summary, "psi8 = %.4f +- %.4f, P_xy/T = %.4f +- %.4f, %.1f s",
+                      results.psi8, results.psi8_error, results.pressure_lateral,
+                      results.pressure_lateral_error, results.wall_seconds);
+        line = describe(point) + ": " + summary;
+      } catch (const std::exception& why) {
+        ++failed;
+        line = describe(point) + ": FAILED: " + why.what();
+      }
+      const std::lock_guard lock(log);
+      std::fprintf(stderr, "granlayer-sweep: [%d/%zu] %s\n", ++finished, todo.size(), line.c_str());
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < jobs; ++t) threads.emplace_back(work);
+  work();
+  for (std::thread& thread : threads) thread.join();
+  return failed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SweepRequest request;
+  request.base.side = 40;
+  std::string out, fit_out, shard_text = "0/1";
+  std::vector<std::string> fit_only;
+  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  bool dry_run = false, no_fit = false;
+  std::optional<double> side;
+  std::optional<long> n;
+
+  CLI::App app{"granlayer-sweep: many event-driven hard-sphere scenes, one CSV row each, and "
+               "their coexistence windows (units: sigma = m = 1, initial kT = 1)"};
+  app.add_option("--out", out, "the CSV file; points already in it are skipped");
+  app.add_option("--density", request.densities,
+                 "densities rho = N sigma^3 / V: a comma list of values in (0, 1.5] or "
+                 "START:STOP:STEP ranges");
+  app.add_option("--e", request.restitutions, "sphere-sphere restitutions, list in (0, 1]")
+      ->capture_default_str();
+  app.add_option("--e-wall", request.wall_restitutions,
+                 "sphere-plate restitutions, list in (0, 1]; default: each point's e");
+  app.add_option("--forcing", request.forcings, "list of none, global-kick, local-kick, hot-wall")
+      ->capture_default_str();
+  app.add_option("--dissipation", request.dissipations, "list of inelastic, global-sink")
+      ->capture_default_str();
+  app.add_option("--kick", request.kicks,
+                 "kick sizes for driven points, list > 0; default 0.1 (units as granlayer-hard)");
+  app.add_option("--seed", request.seeds, "seeds, list of whole numbers")->capture_default_str();
+  auto* l_option = app.add_option("--l", side, "box side L in sigma (default 40)")->check(CLI::PositiveNumber);
+  app.add_option("--n", n, "number of spheres (instead of --l)")->check(CLI::Range(1L, 100000000L))->excludes(l_option);
+  app.add_option("--height", request.base.height, "plate gap H in sigma")->capture_default_str()
+      ->check(CLI::Range(1.0, 10.0));
+  app.add_option("--geometry", request.base.geometry, "slab or periodic")->capture_default_str()
+      ->check(CLI::IsMember({"slab", "periodic"}));
+  app.add_option("--equilibrate-per-sphere", request.base.equilibrate_per_sphere,
+                 "sphere-sphere collisions per sphere before measuring")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--collisions-per-sphere", request.base.collisions_per_sphere,
+                 "sphere-sphere collisions per sphere measured")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--neighbors", request.base.neighbors, "cells or list")->capture_default_str()
+      ->check(CLI::IsMember({"cells", "list"}));
+  app.add_option("--skin", request.base.skin, "shell skin of --neighbors list, (0, 1]")
+      ->capture_default_str()->check(above_zero_up_to(1.0));
+  app.add_option("--tc", request.base.tc, "TC-model duration; default 0 if elastic, else 1e-5")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--kicks-per-collision", request.base.kicks_per_collision,
+                 "pair kicks per sphere-sphere collision, in (0, 1e9]")
+      ->capture_default_str()->check(above_zero_up_to(1e9));
+  app.add_option("--jobs", jobs, "points run at once (default: the number of cores)")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--shard", shard_text, "K/M: run only points K, K+M, K+2M, ... (0 <= K < M)")
+      ->capture_default_str();
+  app.add_flag("--dry-run", dry_run, "list the points to run and stop");
+  app.add_option("--fit-out", fit_out, "write the fitted windows to this CSV file");
+  app.add_flag("--no-fit", no_fit, "do not fit after the sweep");
+  app.add_option("--fit-only", fit_only, "fit these sweep files (read together) and run nothing")
+      ->check(CLI::ExistingFile);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (!fit_only.empty()) {
+      if (!out.empty() || !request.densities.empty()) {
+        throw ParameterError("--fit-only", "--fit-only runs nothing: give no --out or --density with it");
+      }
+      SweepTable all;
+      for (const std::string& path : fit_only) {
+        SweepTable table = read_sweep_file(path, false, stderr);
+        all.header = table.header;
+        all.rows.insert(all.rows.end(), table.rows.begin(), table.rows.end());
+      }
+      report_fits(fit_curves(curves_of(all)), fit_out, stdout);
+      return 0;
+    }
+    if (request.densities.empty()) throw ParameterError("--density", "--density is required");
+    if (out.empty() && !dry_run) throw ParameterError("--out", "--out is required");
+    if (n) {
+      request.base.n = n;
+      request.base.side.reset();
+    } else if (side) {
+      request.base.side = side;
+    }
+    const Shard shard = parse_shard(shard_text);
+    const std::vector<HardScene> points = expand(request);
+
+    std::set<std::string> done;
+    if (!out.empty() && std::filesystem::exists(out) && std::filesystem::file_size(out) > 0) {
+      done = done_keys(read_sweep_file(out, !dry_run, stderr));
+    }
+    std::vector<HardScene> todo;
+    std::size_t in_shard = 0;
+    for (std::size_t k = std::size_t(shard.index); k < points.size(); k += std::size_t(shard.count)) {
+      ++in_shard;
+      if (!done.contains(point_key(points[k]))) todo.push_back(points[k]);
+    }
+    std::fprintf(stderr, "granlayer-sweep: %zu points, %zu in this shard, %zu of them already done\n",
+                 points.size(), in_shard, in_shard - todo.size());
+    if (dry_run) {
+      for (const HardScene& point : todo) std::printf("%s\n", point_key(point).c_str());
+      return 0;
+    }
+    int failed = 0;
+    {
+      SweepWriter writer(out);
+      failed = run_points(todo, writer, std::min<int>(jobs, int(std::max<std::size_t>(1, todo.size()))));
+    }
+    if (!no_fit) report_fits(fit_curves(curves_of(read_sweep_file(out, false, stderr))), fit_out, stdout);
+    if (failed > 0) {
+      std::fprintf(stderr, "granlayer-sweep: %d of %zu points failed (see above); run again to retry them\n",
+                   failed, todo.size());
+      return 3;
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "granlayer-sweep: %s\n", error.what());
+    return 2;
+  }
+  return 0;
+}

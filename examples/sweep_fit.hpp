@@ -1,0 +1,174 @@
+#pragma once
+// Coexistence windows from a sweep: the rows are grouped by everything but density and seed,
+// runs of the same density (several seeds) are combined, and each group's curves are fitted with
+// three straight segments (analysis/three_segment_fit.hpp): Ψ8(ρ) flat, rising, flat; and, for
+// elastic collisions, P_xy/T(ρ) rising, flat (the coexistence plateau), rising.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <granlayer/analysis/three_segment_fit.hpp>
+
+#include "sweep_file.hpp"
+
+namespace granlayer::programs {
+
+/// The columns that set a curve apart from another (all of point_columns() but n, density,
+/// seed and the run lengths, which vary along a curve or only repeat it).
+inline const std::vector<std::string>& curve_columns() {
+  static const std::vector<std::string> columns = {
+      "geometry", "l", "height", "e", "e_wall", "forcing", "dissipation", "kick",
+      "kicks_per_collision", "tc"};
+  return columns;
+}
+
+/// One curve: a measured quantity against density, seeds combined.
+struct Curve {
+  std::vector<std::string> identity;  // values of curve_columns()
+  std::vector<double> density, psi8, psi8_error, pressure, pressure_error;
+  std::vector<int> runs;  // how many rows each density combines
+
+  [[nodiscard]] bool elastic() const { return identity[3] == "1" && identity[4] == "1"; }
+  [[nodiscard]] std::string label() const {
+    std::string text;
+    for (std::size_t k = 0; k < identity.size(); ++k) {
+      if (k) text += ' ';
+      text += curve_columns()[k] + "=" + identity[k];
+    }
+    return text;
+  }
+};
+
+/// Groups a table's rows into curves. Independent runs at one density are averaged, and their
+/// error bars combined as independent: σ = √(Σ σᵢ²) / k.
+inline std::vector<Curve> curves_of(const SweepTable& table) {
+  auto column = [&](const std::string& name) {
+    for (std::size_t k = 0; k < table.header.size(); ++k) {
+      if (table.header[k] == name) return k;
+    }
+    throw RuntimeError("sweep file has no column '" + name + "'");
+  };
+  std::vector<std::size_t> identity_columns;
+  for (const std::string& name : curve_columns()) identity_columns.push_back(column(name));
+  const std::size_t density = column("density"), psi8 = column("psi8"),
+                    psi8_error = column("psi8_error"), pressure = column("pressure_lateral"),
+                    pressure_error = column("pressure_lateral_error");
+  struct Sums {
+    double psi8 = 0, psi8_variance = 0, pressure = 0, pressure_variance = 0;
+    int runs = 0;
+  };
+  std::map<std::vector<std::string>, std::map<double, Sums>> grouped;
+  for (const auto& row : table.rows) {
+    std::vector<std::string> identity;
+    for (const std::size_t k : identity_columns) identity.push_back(row[k]);
+    Sums& sums = grouped[identity][std::stod(row[density])];
+    sums.psi8 += std::stod(row[psi8]);
+    sums.psi8_variance += std::pow(std::stod(row[psi8_error]), 2);
+    sums.pressure += std::stod(row[pressure]);
+    sums.pressure_variance += std::pow(std::stod(row[pressure_error]), 2);
+    ++sums.runs;
+  }
+  std::vector<Curve> curves;
+  for (const auto& [identity, by_density] : grouped) {
+    Curve curve;
+    curve.identity = identity;
+    for (const auto& [rho, sums] : by_density) {
+      const double k = sums.runs;
+      curve.density.push_back(rho);
+      curve.psi8.push_back(sums.psi8 / k);
+      curve.psi8_error.push_back(std::sqrt(sums.psi8_variance) / k);
+      curve.pressure.push_back(sums.pressure / k);
+      curve.pressure_error.push_back(std::sqrt(sums.pressure_variance) / k);
+      curve.runs.push_back(sums.runs);
+    }
+    curves.push_back(std::move(curve));
+  }
+  return curves;
+}
+
+/// A fitted window of one curve, or why there is none.
+struct CurveFit {
+  const Curve* curve = nullptr;
+  std::string observable;  // "psi8" or "pressure_lateral"
+  std::optional<ThreeSegmentFit> fit;
+  std::string skipped;  // why no fit was made
+};
+
+/// Fits every curve: Ψ8 always, P_xy/T for elastic ones. A curve with too few densities, or
+/// with an error bar of zero (a run too short to estimate one), is reported and skipped.
+inline std::vector<CurveFit> fit_curves(const std::vector<Curve>& curves,
+                                        const ThreeSegmentFitOptions& options = {}) {
+  std::vector<CurveFit> fits;
+  for (const Curve& curve : curves) {
+    auto fit_one = [&](const std::string& observable, const std::vector<double>& y,
+                       const std::vector<double>& error, SegmentShape shape) {
+      CurveFit result;
+      result.curve = &curve;
+      result.observable = observable;
+      try {
+        result.fit = fit_three_segments(curve.density, y, error, shape, options);
+      } catch (const ParameterError& why) {
+        result.skipped = why.what();
+      }
+      fits.push_back(std::move(result));
+    };
+    fit_one("psi8", curve.psi8, curve.psi8_error, SegmentShape::step);
+    if (curve.elastic()) {
+      fit_one("pressure_lateral", curve.pressure, curve.pressure_error, SegmentShape::plateau);
+    }
+  }
+  return fits;
+}
+
+inline std::string fit_csv_header() {
+  std::string line;
+  for (const std::string& name : curve_columns()) line += name + ",";
+  return line + "observable,points,low,low_error,high,high_error,value_at_low,value_at_high,"
+                "slope_1,slope_2,slope_3,chi_squared,degrees_of_freedom,error_scale";
+}
+
+inline std::string fit_csv_row(const CurveFit& f) {
+  std::string line;
+  for (const std::string& value : f.curve->identity) line += value + ",";
+  const ThreeSegmentFit& fit = *f.fit;
+  line += f.observable + "," + std::to_string(f.curve->density.size());
+  for (const double value : {fit.low, fit.low_error, fit.high, fit.high_error, fit.value_at_low,
+                             fit.value_at_high, fit.slopes[0], fit.slopes[1], fit.slopes[2],
+                             fit.chi_squared, double(fit.degrees_of_freedom), fit.error_scale}) {
+    line += ',';
+    line += csv_number(value);
+  }
+  return line;
+}
+
+/// Prints the windows, one line per fit, and writes them as CSV to `path` unless it is empty.
+inline void report_fits(const std::vector<CurveFit>& fits, const std::string& path, std::FILE* out) {
+  const Curve* previous = nullptr;
+  for (const CurveFit& f : fits) {
+    if (f.curve != previous) std::fprintf(out, "%s (%zu densities)\n", f.curve->label().c_str(), f.curve->density.size());
+    previous = f.curve;
+    const char* name = f.observable == "psi8" ? "Psi8 rises" : "P_xy/T flat";
+    if (!f.fit) {
+      std::fprintf(out, "  %-12s no fit: %s\n", name, f.skipped.c_str());
+      continue;
+    }
+    std::fprintf(out, "  %-12s from rho = %.4f +- %.4f to %.4f +- %.4f  (chi2/dof = %.3g/%d)\n", name,
+                 f.fit->low, f.fit->low_error, f.fit->high, f.fit->high_error, f.fit->chi_squared,
+                 f.fit->degrees_of_freedom);
+  }
+  if (path.empty()) return;
+  const std::string temporary = path + ".tmp";
+  std::FILE* file = std::fopen(temporary.c_str(), "wb");
+  if (!file) throw ParameterError("fit-out", "cannot write '" + temporary + "'");
+  std::fprintf(file, "%s\n", fit_csv_header().c_str());
+  for (const CurveFit& f : fits) {
+    if (f.fit) std::fprintf(file, "%s\n", fit_csv_row(f).c_str());
+  }
+  if (std::fclose(file) != 0) throw RuntimeError("cannot write '" + temporary + "'");
+  std::filesystem::rename(temporary, path);  // a reader never sees half a file
+}
+
+}  // namespace granlayer::programs
