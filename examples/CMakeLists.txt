@@ -28,6 +28,15 @@ add_executable(granlayer-sweep granlayer_sweep.cpp)
 target_link_libraries(granlayer-sweep PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
   CLI11::CLI11 Threads::Threads)
 install(TARGETS granlayer-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# With MPI (Debian libopenmpi-dev) the ranks of one mpirun share a sweep's points.
+option(GRANLAYER_WITH_MPI "build granlayer-sweep with MPI when an MPI library is found" ON)
+if(GRANLAYER_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  target_link_libraries(granlayer-sweep PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(granlayer-sweep PRIVATE GRANLAYER_SWEEP_MPI)
+endif()
 if(GRANLAYER_BUILD_TESTS)
   add_test(NAME runner.hard.slab COMMAND granlayer-hard --n 300 --density 0.7 --collisions 20000 --json)
   add_test(NAME runner.hard.periodic
@@ -92,8 +101,40 @@ if(GRANLAYER_BUILD_TESTS)
   add_test(NAME runner.sweep.refuses_bad_range COMMAND granlayer-sweep --density 0.7:0.8:0.03 --out unused.csv)
   set_tests_properties(runner.sweep.refuses_bad_range PROPERTIES PASS_REGULAR_EXPRESSION
     "--density: STOP - START must be a whole number of STEPs")
+  if(MPI_CXX_FOUND)
+    set(mpi_launch ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS})
+    if(MPI_CXX_LIBRARY_VERSION_STRING MATCHES "Open MPI")
+      list(APPEND mpi_launch --oversubscribe)  # two ranks even where fewer cores are free
+    endif()
+    add_test(NAME runner.sweep.mpi
+      COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:granlayer-sweep> "-DMPIEXEC=${mpi_launch}"
+        -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi_checks
+        -P ${PROJECT_SOURCE_DIR}/tests/programs/sweep_mpi_checks.cmake)
+    # Open MPI refuses to start as root unless told twice (CI runs as root).
+    set_tests_properties(runner.sweep.mpi PROPERTIES LABELS runner
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
   set_tests_properties(runner.sweep.restart_failure_shards runner.sweep.dry_run
     runner.sweep.refuses_contradiction runner.sweep.refuses_bad_range PROPERTIES LABELS runner)
+endif()
+
+# scripts/reproduce end to end, at a small fraction of its run lengths (the numbers mean nothing;
+# the sweeps, fits and plots must all run). Only where /usr/bin/python3 has matplotlib and numpy.
+if(GRANLAYER_BUILD_TESTS)
+  execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, numpy"
+    RESULT_VARIABLE python_plots OUTPUT_QUIET ERROR_QUIET)
+  if(python_plots EQUAL 0)
+    foreach(command quick all)
+      set(dir ${CMAKE_CURRENT_BINARY_DIR}/reproduce_${command})
+      add_test(NAME scripts.reproduce_${command}
+        COMMAND bash -c "rm -rf '${dir}' && '${PROJECT_SOURCE_DIR}/scripts/reproduce' ${command} --length 0.005 --jobs 2 --out '${dir}' --bin '$<TARGET_FILE_DIR:granlayer-sweep>'")
+      set_tests_properties(scripts.reproduce_${command} PROPERTIES LABELS scripts)
+    endforeach()
+    set_tests_properties(scripts.reproduce_quick PROPERTIES
+      PASS_REGULAR_EXPRESSION "Psi8 rises[^\n]*\n[^\n]*P_xy/T flat[^\n]*\n.*wrote [^\n]*figure1_quick.png")
+    set_tests_properties(scripts.reproduce_all PROPERTIES
+      PASS_REGULAR_EXPRESSION "wrote [^\n]*figure1.png.*wrote [^\n]*figure2.png.*wrote [^\n]*figure3.png.*wrote [^\n]*figure4.png.*wrote [^\n]*figure5.png.*wrote [^\n]*figure6.png[^\n]*\n.*reproduce: all done")
+  endif()
 endif()
 
 # granlayer-soft: short runs of the vibrated layer (150 spheres, a few hundred steps each).
@@ -123,7 +164,17 @@ if(GRANLAYER_BUILD_TESTS)
   set_tests_properties(runner.soft.fields_csv PROPERTIES FIXTURES_REQUIRED soft_fields
     PASS_REGULAR_EXPRESSION "x,y,number_density,temperature_horizontal,psi8,power_in\n[0-9][^\n]*,[-0-9.e+]+\n")
   set_tests_properties(runner.soft.fields_no_tmp PROPERTIES FIXTURES_REQUIRED soft_fields WILL_FAIL TRUE)
+  # --positions: one row per sphere (150) of x, y, z in metres inside the box, and the time.
+  set(soft_positions ${CMAKE_CURRENT_BINARY_DIR}/soft_positions.csv)
+  add_test(NAME runner.soft.positions COMMAND granlayer-soft ${soft_small} --positions ${soft_positions})
+  add_test(NAME runner.soft.positions_csv
+    COMMAND ${CMAKE_COMMAND} -DFILE=${soft_positions} -DROWS=150
+      -P ${PROJECT_SOURCE_DIR}/tests/programs/count_rows.cmake)
+  set_tests_properties(runner.soft.positions PROPERTIES FIXTURES_SETUP soft_positions)
+  set_tests_properties(runner.soft.positions_csv PROPERTIES FIXTURES_REQUIRED soft_positions
+    PASS_REGULAR_EXPRESSION "x,y,z,time: 150 rows")
   set(soft_tests runner.soft.vibrated runner.soft.summary runner.soft.still
+    runner.soft.positions runner.soft.positions_csv
     runner.soft.fields_clean runner.soft.fields runner.soft.fields_csv runner.soft.fields_no_tmp)
   if(OpenMP_CXX_FOUND)
     add_test(NAME runner.soft.threads COMMAND granlayer-soft ${soft_small} --threads 2 --json)

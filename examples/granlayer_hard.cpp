@@ -12,6 +12,7 @@
 
 #include "cli_checks.hpp"
 #include "hard_scene.hpp"
+#include "table_file.hpp"
 
 using namespace granlayer;
 using programs::HardResults;
@@ -74,6 +75,7 @@ void print(const HardResults& r, const HardScene& scene, bool json) {
 int main(int argc, char** argv) {
   HardScene scene;
   bool json = false;
+  std::string snapshot;
   CLI::App app{"granlayer-hard: one event-driven hard-sphere scene (units: sigma = m = 1, "
                "initial kT = 1)"};
   auto* n_option = app.add_option("--n", scene.n, "number of spheres")->check(CLI::Range(1L, 100000000L));
@@ -125,10 +127,15 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(above_zero_up_to(1e9));
   app.add_flag("--json", json, "print one JSON object");
+  app.add_option("--snapshot", snapshot,
+                 "write the sphere centres at the end of the run to this CSV file (x, y, z in sigma)");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    print(programs::run_scene(scene), scene, json);
+    if (!snapshot.empty()) programs::check_writable("snapshot", snapshot);
+    const HardResults results = programs::run_scene(scene);
+    if (!snapshot.empty()) programs::write_positions("snapshot", snapshot, results.final_positions);
+    print(results, scene, json);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "granlayer-hard: %s\n", error.what());
     return 2;

@@ -13,7 +13,9 @@
 // restart and the averages cover the next --time seconds. Every --sample-every seconds a
 // snapshot gives the horizontal and vertical temperatures (centre-of-mass velocity removed) and
 // Ψ8; with --fields, the snapshots are also binned into x–y maps and the plates' work is
-// recorded per bin (PlateWorkMap), otherwise only in total (PlateWorkTotals).
+// recorded per bin (PlateWorkMap), otherwise only in total (PlateWorkTotals). --positions keeps
+// the sphere centres of the snapshot nearest the middle of the window (the paper's figure marks
+// them on its map of the energy input).
 //
 // Reported powers, over the averaging window:
 //   power_in           the work the plates' contact forces do on the spheres, (F·v + τ·ω), per
@@ -60,6 +62,8 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/xy_bins.hpp>
 
+#include "table_file.hpp"
+
 using namespace granlayer;
 
 namespace {
@@ -99,6 +103,7 @@ struct Scene {
   double material_density = 7800;  // kg/m³
   double bin = 0.25;               // map bin size (σ)
   std::optional<std::string> fields;
+  std::optional<std::string> positions;  // sphere centres at the middle of the averaging window
   bool json = false;
 };
 
@@ -128,6 +133,8 @@ struct Results {
   double psi8 = 0, psi8_local = 0;
   Index bins_x = 0, bins_y = 0;
   std::vector<FieldRow> fields;
+  Matrix3X<double> middle_positions;  // at the snapshot nearest the window's middle (m)
+  double middle_time = 0;             // when (s)
 };
 
 // The contact law the flags describe: (Y, γ_n) directly or from (e, t_c), either one missing
@@ -250,6 +257,8 @@ Results run(const Scene& scene, const Setup& setup) {
       1, Index(std::llround(std::min(scene.time / scene.sample_every, double(total)))));
   double sum_th = 0, sum_tv = 0, sum_psi8 = 0, sum_psi8_local = 0, stepping = 0;
   Index samples = 0;
+  Matrix3X<double> middle_positions;
+  double middle_time = 0;
   const auto averaging_start = std::chrono::steady_clock::now();
   for (Index k = 1, done = 0; k <= snapshots; ++k) {
     const Index next = total * k / snapshots;
@@ -265,10 +274,16 @@ Results run(const Scene& scene, const Setup& setup) {
     sum_psi8 += order.global;
     sum_psi8_local += order.mean_magnitude;
     if (fields) fields->sample(particles.positions(), particles.velocities(), psi8.per_particle());
+    if (k == (snapshots + 1) / 2) {
+      middle_positions = particles.positions();
+      middle_time = engine.time();
+    }
     ++samples;
   }
 
   Results out;
+  out.middle_positions = std::move(middle_positions);
+  out.middle_time = middle_time;
   out.wall_seconds = seconds_since(averaging_start);
   out.wall_seconds_stepping = stepping;
   out.wall_seconds_total = seconds_since(clock_start);
@@ -331,50 +346,21 @@ Results dispatch(const Scene& scene, const Setup& setup) {
   return with_plates<NoGravity>(scene, setup);
 }
 
-// A path given to --fields must be writable before an hour-long run starts.
-void check_writable(const std::string& path) {
-  if (std::filesystem::is_directory(path)) {
-    throw ParameterError("fields", "granlayer-soft: --fields: " + path + " is a directory");
+void write_fields(const std::string& path, const std::vector<FieldRow>& fields) {
+  std::vector<std::vector<double>> rows;
+  for (const FieldRow& f : fields) {
+    rows.push_back({f.x, f.y, f.number_density, f.temperature_horizontal, f.psi8, f.power_in});
   }
-  const std::string temporary = path + ".tmp";
-  std::FILE* probe = std::fopen(temporary.c_str(), "w");
-  if (probe == nullptr) {
-    throw ParameterError("fields", "granlayer-soft: --fields: cannot write " + temporary + ": " +
-                                       std::strerror(errno));
-  }
-  std::fclose(probe);
-  std::remove(temporary.c_str());
+  programs::write_table("fields", path, "x,y,number_density,temperature_horizontal,psi8,power_in", rows);
 }
 
-// Written to FILE.tmp and renamed: FILE is complete or untouched.
-void write_fields(const std::string& path, const std::vector<FieldRow>& rows) {
-  const std::string temporary = path + ".tmp";
-  std::FILE* out = std::fopen(temporary.c_str(), "w");
-  if (out == nullptr) {
-    throw RuntimeError("granlayer-soft: --fields: cannot write " + temporary + ": " +
-                       std::strerror(errno));
+void write_positions(const std::string& path, const Results& results) {
+  std::vector<std::vector<double>> rows;
+  for (Index i = 0; i < results.middle_positions.cols(); ++i) {
+    const auto r = results.middle_positions.col(i);
+    rows.push_back({r.x(), r.y(), r.z(), results.middle_time});
   }
-  // Bins no sphere visited have no temperature or order: "nan", which CSV readers parse.
-  const auto value = [](double x) {
-    char text[32];
-    if (std::isnan(x)) return std::string("nan");
-    std::snprintf(text, sizeof text, "%.10g", x);
-    return std::string(text);
-  };
-  bool ok = std::fputs("x,y,number_density,temperature_horizontal,psi8,power_in\n", out) >= 0;
-  for (const FieldRow& row : rows) {
-    if (!ok) break;
-    ok = std::fprintf(out, "%s,%s,%s,%s,%s,%s\n", value(row.x).c_str(), value(row.y).c_str(),
-                      value(row.number_density).c_str(),
-                      value(row.temperature_horizontal).c_str(), value(row.psi8).c_str(),
-                      value(row.power_in).c_str()) > 0;
-  }
-  ok = std::fclose(out) == 0 && ok;
-  if (!ok || std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temporary.c_str());
-    throw RuntimeError("granlayer-soft: --fields: writing " + path + " failed: " + reason);
-  }
+  programs::write_table("positions", path, "x,y,z,time", rows);
 }
 
 std::string json_string(const std::string& text) {
@@ -591,18 +577,23 @@ int main(int argc, char** argv) {
   app.add_option("--fields", scene.fields,
                  "CSV of the binned maps: x, y (m), number_density (1/m^2), "
                  "temperature_horizontal (m^2/s^2), psi8, power_in (W/m^2, both plates)");
+  app.add_option("--positions", scene.positions,
+                 "CSV of the sphere centres x, y, z (m) at the snapshot nearest the middle of the "
+                 "averaging window, and its time (s)");
   app.add_flag("--json", scene.json, "print one JSON object");
   CLI11_PARSE(app, argc, argv);
 
   try {
     const Setup setup = setup_of(scene);
-    if (scene.fields) check_writable(*scene.fields);
+    if (scene.fields) programs::check_writable("fields", *scene.fields);
+    if (scene.positions) programs::check_writable("positions", *scene.positions);
     const Results results = dispatch(scene, setup);
     if (results.threads < scene.threads) {
       std::fprintf(stderr, "granlayer-soft: built without OpenMP: running on %d thread(s), not "
                            "%d\n", results.threads, scene.threads);
     }
     if (scene.fields) write_fields(*scene.fields, results.fields);
+    if (scene.positions) write_positions(*scene.positions, results);
     print(results, scene, setup, scene.json);
   } catch (const ParameterError& error) {
     const std::string flag = flag_of(error.parameter());

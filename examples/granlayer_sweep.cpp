@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -31,6 +32,9 @@
 #include "sweep_file.hpp"
 #include "sweep_fit.hpp"
 #include "sweep_points.hpp"
+#ifdef GRANLAYER_SWEEP_MPI
+#include "sweep_mpi.hpp"
+#endif
 
 using namespace granlayer;
 using namespace granlayer::programs;
@@ -155,8 +159,10 @@ Shard parse_shard(const std::string& text) {
   return shard;
 }
 
-// Runs the points not yet in the file, `jobs` at a time; returns how many failed.
-int run_points(const std::vector<HardScene>& todo, SweepWriter& writer, int jobs) {
+// Runs points, `jobs` at a time, handing each finished row to `on_row` (from any of the
+// threads); returns how many failed.
+int run_points(const std::vector<HardScene>& todo, const std::function<void(const std::string&)>& on_row,
+               int jobs, const std::string& label) {
   std::atomic<std::size_t> next{0};
   std::atomic<int> failed{0}, finished{0};
   std::mutex log;
@@ -166,7 +172,7 @@ int run_points(const std::vector<HardScene>& todo, SweepWriter& writer, int jobs
       std::string line;
       try {
         const HardResults results = run_scene(point);
-        writer.append(csv_row(point, results));
+        on_row(csv_row(point, results));
         char summary[160];
         std::snprintf(summary, sizeof summary, "psi8 = %.4f +- %.4f, P_xy/T = %.4f +- %.4f, %.1f s",
                       results.psi8, results.psi8_error, results.pressure_lateral,
@@ -177,9 +183,10 @@ int run_points(const std::vector<HardScene>& todo, SweepWriter& writer, int jobs
         line = describe(point) + ": FAILED: " + why.what();
       }
       const std::lock_guard lock(log);
-      std::fprintf(stderr, "granlayer-sweep: [%d/%zu] %s\n", ++finished, todo.size(), line.c_str());
+      std::fprintf(stderr, "%s: [%d/%zu] %s\n", label.c_str(), ++finished, todo.size(), line.c_str());
     }
   };
+  jobs = std::min<int>(jobs, int(std::max<std::size_t>(1, todo.size())));
   std::vector<std::thread> threads;
   for (int t = 1; t < jobs; ++t) threads.emplace_back(work);
   work();
@@ -190,11 +197,18 @@ int run_points(const std::vector<HardScene>& todo, SweepWriter& writer, int jobs
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef GRANLAYER_SWEEP_MPI
+  MpiSession mpi(argc, argv);
+  const int rank = mpi.rank(), ranks = mpi.size();
+#else
+  [[maybe_unused]] const int rank = 0, ranks = 1;
+#endif
   SweepRequest request;
   request.base.side = 40;
   std::string out, fit_out, shard_text = "0/1";
   std::vector<std::string> fit_only;
-  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  // One rank per core is the usual MPI layout, so each rank then runs one point at a time.
+  int jobs = ranks > 1 ? 1 : int(std::max(1u, std::thread::hardware_concurrency()));
   bool dry_run = false, no_fit = false;
   std::optional<double> side;
   std::optional<long> n;
@@ -237,7 +251,7 @@ int main(int argc, char** argv) {
   app.add_option("--kicks-per-collision", request.base.kicks_per_collision,
                  "pair kicks per sphere-sphere collision, in (0, 1e9]")
       ->capture_default_str()->check(above_zero_up_to(1e9));
-  app.add_option("--jobs", jobs, "points run at once (default: the number of cores)")
+  app.add_option("--jobs", jobs, "points run at once (default: the number of cores; under MPI, 1 per rank)")
       ->check(CLI::Range(1, 4096));
   app.add_option("--shard", shard_text, "K/M: run only points K, K+M, K+2M, ... (0 <= K < M)")
       ->capture_default_str();
@@ -271,33 +285,53 @@ int main(int argc, char** argv) {
       request.base.side = side;
     }
     const Shard shard = parse_shard(shard_text);
+    if (ranks > 1 && shard.count > 1) {
+      throw ParameterError("--shard", "--shard splits a sweep between separate runs; under MPI the "
+                                      "ranks share the points already: give no --shard");
+    }
     const std::vector<HardScene> points = expand(request);
-
-    std::set<std::string> done;
-    if (!out.empty() && std::filesystem::exists(out) && std::filesystem::file_size(out) > 0) {
-      done = done_keys(read_sweep_file(out, !dry_run, stderr));
-    }
-    std::vector<HardScene> todo;
-    std::size_t in_shard = 0;
-    for (std::size_t k = std::size_t(shard.index); k < points.size(); k += std::size_t(shard.count)) {
-      ++in_shard;
-      if (!done.contains(point_key(points[k]))) todo.push_back(points[k]);
-    }
-    std::fprintf(stderr, "granlayer-sweep: %zu points, %zu in this shard, %zu of them already done\n",
-                 points.size(), in_shard, in_shard - todo.size());
-    if (dry_run) {
-      for (const HardScene& point : todo) std::printf("%s\n", point_key(point).c_str());
-      return 0;
-    }
     int failed = 0;
-    {
+    if (ranks > 1) {
+#ifdef GRANLAYER_SWEEP_MPI
+      if (dry_run) throw ParameterError("--dry-run", "--dry-run lists points: run it without mpirun");
+      const std::string label = "granlayer-sweep[rank " + std::to_string(rank) + "]";
+      try {
+        failed = run_points_mpi(mpi, points, out,
+                                [&](const std::vector<HardScene>& mine, const auto& on_row) {
+                                  return run_points(mine, on_row, jobs, label);
+                                });
+      } catch (const std::exception& error) {
+        // The other ranks wait for this one in a collective call: end them all.
+        std::fprintf(stderr, "%s: %s\n", label.c_str(), error.what());
+        MpiSession::abort(2);
+      }
+      if (rank != 0) return 0;
+#endif
+    } else {
+      std::set<std::string> done;
+      if (!out.empty() && std::filesystem::exists(out) && std::filesystem::file_size(out) > 0) {
+        done = done_keys(read_sweep_file(out, !dry_run, stderr));
+      }
+      std::vector<HardScene> todo;
+      std::size_t in_shard = 0;
+      for (std::size_t k = std::size_t(shard.index); k < points.size(); k += std::size_t(shard.count)) {
+        ++in_shard;
+        if (!done.contains(point_key(points[k]))) todo.push_back(points[k]);
+      }
+      std::fprintf(stderr, "granlayer-sweep: %zu points, %zu in this shard, %zu of them already done\n",
+                   points.size(), in_shard, in_shard - todo.size());
+      if (dry_run) {
+        for (const HardScene& point : todo) std::printf("%s\n", point_key(point).c_str());
+        return 0;
+      }
       SweepWriter writer(out);
-      failed = run_points(todo, writer, std::min<int>(jobs, int(std::max<std::size_t>(1, todo.size()))));
+      failed = run_points(todo, [&](const std::string& row) { writer.append(row); }, jobs,
+                          "granlayer-sweep");
     }
     if (!no_fit) report_fits(fit_curves(curves_of(read_sweep_file(out, false, stderr))), fit_out, stdout);
     if (failed > 0) {
-      std::fprintf(stderr, "granlayer-sweep: %d of %zu points failed (see above); run again to retry them\n",
-                   failed, todo.size());
+      std::fprintf(stderr, "granlayer-sweep: points that failed: %d (see above); run again to retry them\n",
+                   failed);
       return 3;
     }
   } catch (const std::exception& error) {

@@ -72,6 +72,8 @@ struct HardResults {
   Vec3<double> momentum = Vec3<double>::Zero();
   double kick = 0;  // the kick's standard deviation in the run's velocity units
   double kurtosis_horizontal = 0, kurtosis_vertical = 0;  // sample means (Maxwellian: 3)
+  Matrix3X<double> final_positions;  // the sphere centres at the end of the run
+  double side = 0, height = 0;       // the box: L and H (slab) or L and L (periodic)
 
   [[nodiscard]] double collisions_per_second() const {
     return wall_seconds > 0 ? double(production_collisions) / wall_seconds : 0;
@@ -188,6 +190,9 @@ HardResults run(const G& geometry, Index n, const HardScene& scene) {
   out.pressure_normal_virial = normal_samples.mean();
   out.psi8 = psi8_samples.mean();
   out.psi8_error = psi8_samples.standard_error();
+  out.final_positions = engine.positions();
+  out.side = geometry.lengths().x();
+  out.height = geometry.lengths().z();
   return out;
 }
 

@@ -71,7 +71,7 @@ sweep(--density 0.6,1.15,0.7 ${small} --out "${failing}" --no-fit EXPECT_EXIT 3 
 file(STRINGS "${failing}" lines)
 list(LENGTH lines count)
 if(NOT count EQUAL 3 OR NOT log MATCHES "density=1.15 [^\n]*FAILED: [^\n]*lattice_placement"
-   OR NOT log MATCHES "1 of 3 points failed")
+   OR NOT log MATCHES "points that failed: 1 ")
   message(FATAL_ERROR "expected 2 rows and one reported failure (${count} lines):\n${log}")
 endif()
 
