@@ -88,6 +88,14 @@ if(GRANLAYER_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:granlayer-sweep>
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_checks
       -P ${PROJECT_SOURCE_DIR}/tests/programs/sweep_checks.cmake)
+  # The sweep's parts (list flags, restart keys, how seeds combine) as Catch2 tests.
+  find_package(Catch2 2.13 REQUIRED)
+  include(Catch)
+  add_executable(granlayer_sweep_parts_tests ${PROJECT_SOURCE_DIR}/tests/programs/sweep_parts_test.cpp)
+  target_link_libraries(granlayer_sweep_parts_tests PRIVATE granlayer::granlayer granlayer_warnings
+    granlayer_programs Catch2::Catch2WithMain)
+  target_include_directories(granlayer_sweep_parts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(granlayer_sweep_parts_tests PROPERTIES LABELS unit)
   add_test(NAME runner.sweep.dry_run
     COMMAND granlayer-sweep --density 0.70:0.80:0.05 --e 0.9,0.95 --forcing global-kick,hot-wall --dry-run)
   # e outermost, density innermost; the point columns resolved (N from L = 40 and ρ, tc 1e-5
@@ -131,7 +139,7 @@ if(GRANLAYER_BUILD_TESTS)
       set_tests_properties(scripts.reproduce_${command} PROPERTIES LABELS scripts)
     endforeach()
     set_tests_properties(scripts.reproduce_quick PROPERTIES
-      PASS_REGULAR_EXPRESSION "Psi8 rises[^\n]*\n[^\n]*P_xy/T flat[^\n]*\n.*wrote [^\n]*figure1_quick.png")
+      PASS_REGULAR_EXPRESSION "Psi8 rises[^\n]*\n  Psi8 bends[^\n]*\n[^\n]*P_xy/T flat[^\n]*\n.*wrote [^\n]*figure1_quick.png")
     set_tests_properties(scripts.reproduce_all PROPERTIES
       PASS_REGULAR_EXPRESSION "wrote [^\n]*figure1.png.*wrote [^\n]*figure2.png.*wrote [^\n]*figure3.png.*wrote [^\n]*figure4.png.*wrote [^\n]*figure5.png.*wrote [^\n]*figure6.png[^\n]*\n.*reproduce: all done")
   endif()

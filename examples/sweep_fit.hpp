@@ -1,11 +1,14 @@
 #pragma once
 // Coexistence windows from a sweep: the rows are grouped by everything but density and seed,
 // runs of the same density (several seeds) are combined, and each group's curves are fitted with
-// three straight segments (analysis/three_segment_fit.hpp): Ψ8(ρ) flat, rising, flat; and, for
-// elastic collisions, P_xy/T(ρ) rising, flat (the coexistence plateau), rising.
+// three straight segments (analysis/three_segment_fit.hpp): Ψ8(ρ) flat, rising, flat (the
+// paper's fit), and again with all three slopes free, since the crystal's Ψ8 keeps rising with
+// density; and, for elastic collisions, P_xy/T(ρ) rising, flat (the coexistence plateau), rising.
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <map>
+#include <utility>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,8 +45,27 @@ struct Curve {
   }
 };
 
-/// Groups a table's rows into curves. Independent runs at one density are averaged, and their
-/// error bars combined as independent: σ = √(Σ σᵢ²) / k.
+/// The mean of k independent runs and its error: the larger of √(Σ σᵢ²) / k (their own error
+/// bars) and s / √k (their scatter, k ≥ 2).
+inline std::pair<double, double> combine_runs(const std::vector<double>& values,
+                                              const std::vector<double>& errors) {
+  const double k = double(values.size());
+  double mean = 0, variance = 0, scatter = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    mean += values[i] / k;
+    variance += errors[i] * errors[i];
+  }
+  for (const double v : values) scatter += (v - mean) * (v - mean);
+  const double own = std::sqrt(variance) / k;
+  const double between = values.size() > 1 ? std::sqrt(scatter / (k - 1) / k) : 0.0;
+  return {mean, std::max(own, between)};
+}
+
+/// Groups a table's rows into curves. Independent runs (seeds) at one density are averaged. The
+/// error of the mean is the larger of two estimates: the runs' own error bars combined as
+/// independent, √(Σ σᵢ²) / k, and the scatter of the k runs, s / √k. Near coexistence the
+/// order relaxes over longer times than one run's block averages can see, and only the scatter
+/// between seeds shows it.
 inline std::vector<Curve> curves_of(const SweepTable& table) {
   auto column = [&](const std::string& name) {
     for (std::size_t k = 0; k < table.header.size(); ++k) {
@@ -57,32 +79,31 @@ inline std::vector<Curve> curves_of(const SweepTable& table) {
                     psi8_error = column("psi8_error"), pressure = column("pressure_lateral"),
                     pressure_error = column("pressure_lateral_error");
   struct Sums {
-    double psi8 = 0, psi8_variance = 0, pressure = 0, pressure_variance = 0;
-    int runs = 0;
+    std::vector<double> psi8, psi8_error, pressure, pressure_error;
   };
   std::map<std::vector<std::string>, std::map<double, Sums>> grouped;
   for (const auto& row : table.rows) {
     std::vector<std::string> identity;
     for (const std::size_t k : identity_columns) identity.push_back(row[k]);
     Sums& sums = grouped[identity][std::stod(row[density])];
-    sums.psi8 += std::stod(row[psi8]);
-    sums.psi8_variance += std::pow(std::stod(row[psi8_error]), 2);
-    sums.pressure += std::stod(row[pressure]);
-    sums.pressure_variance += std::pow(std::stod(row[pressure_error]), 2);
-    ++sums.runs;
+    sums.psi8.push_back(std::stod(row[psi8]));
+    sums.psi8_error.push_back(std::stod(row[psi8_error]));
+    sums.pressure.push_back(std::stod(row[pressure]));
+    sums.pressure_error.push_back(std::stod(row[pressure_error]));
   }
   std::vector<Curve> curves;
   for (const auto& [identity, by_density] : grouped) {
     Curve curve;
     curve.identity = identity;
     for (const auto& [rho, sums] : by_density) {
-      const double k = sums.runs;
+      const auto [psi8_mean, psi8_err] = combine_runs(sums.psi8, sums.psi8_error);
+      const auto [pressure_mean, pressure_err] = combine_runs(sums.pressure, sums.pressure_error);
       curve.density.push_back(rho);
-      curve.psi8.push_back(sums.psi8 / k);
-      curve.psi8_error.push_back(std::sqrt(sums.psi8_variance) / k);
-      curve.pressure.push_back(sums.pressure / k);
-      curve.pressure_error.push_back(std::sqrt(sums.pressure_variance) / k);
-      curve.runs.push_back(sums.runs);
+      curve.psi8.push_back(psi8_mean);
+      curve.psi8_error.push_back(psi8_err);
+      curve.pressure.push_back(pressure_mean);
+      curve.pressure_error.push_back(pressure_err);
+      curve.runs.push_back(int(sums.psi8.size()));
     }
     curves.push_back(std::move(curve));
   }
@@ -93,11 +114,21 @@ inline std::vector<Curve> curves_of(const SweepTable& table) {
 struct CurveFit {
   const Curve* curve = nullptr;
   std::string observable;  // "psi8" or "pressure_lateral"
+  SegmentShape shape = SegmentShape::step;
   std::optional<ThreeSegmentFit> fit;
   std::string skipped;  // why no fit was made
 };
 
-/// Fits every curve: Ψ8 always, P_xy/T for elastic ones. A curve with too few densities, or
+inline const char* shape_name(SegmentShape shape) {
+  switch (shape) {
+    case SegmentShape::step: return "step";
+    case SegmentShape::plateau: return "plateau";
+    case SegmentShape::general: return "general";
+  }
+  return "?";
+}
+
+/// Fits every curve: Ψ8 always (step and general), P_xy/T (plateau) for elastic ones. A curve with too few densities, or
 /// with an error bar of zero (a run too short to estimate one), is reported and skipped.
 inline std::vector<CurveFit> fit_curves(const std::vector<Curve>& curves,
                                         const ThreeSegmentFitOptions& options = {}) {
@@ -108,6 +139,7 @@ inline std::vector<CurveFit> fit_curves(const std::vector<Curve>& curves,
       CurveFit result;
       result.curve = &curve;
       result.observable = observable;
+      result.shape = shape;
       try {
         result.fit = fit_three_segments(curve.density, y, error, shape, options);
       } catch (const ParameterError& why) {
@@ -116,6 +148,7 @@ inline std::vector<CurveFit> fit_curves(const std::vector<Curve>& curves,
       fits.push_back(std::move(result));
     };
     fit_one("psi8", curve.psi8, curve.psi8_error, SegmentShape::step);
+    fit_one("psi8", curve.psi8, curve.psi8_error, SegmentShape::general);
     if (curve.elastic()) {
       fit_one("pressure_lateral", curve.pressure, curve.pressure_error, SegmentShape::plateau);
     }
@@ -126,7 +159,7 @@ inline std::vector<CurveFit> fit_curves(const std::vector<Curve>& curves,
 inline std::string fit_csv_header() {
   std::string line;
   for (const std::string& name : curve_columns()) line += name + ",";
-  return line + "observable,points,low,low_error,high,high_error,value_at_low,value_at_high,"
+  return line + "observable,shape,points,low,low_error,high,high_error,value_at_low,value_at_high,"
                 "slope_1,slope_2,slope_3,chi_squared,degrees_of_freedom,error_scale";
 }
 
@@ -134,7 +167,7 @@ inline std::string fit_csv_row(const CurveFit& f) {
   std::string line;
   for (const std::string& value : f.curve->identity) line += value + ",";
   const ThreeSegmentFit& fit = *f.fit;
-  line += f.observable + "," + std::to_string(f.curve->density.size());
+  line += f.observable + "," + shape_name(f.shape) + "," + std::to_string(f.curve->density.size());
   for (const double value : {fit.low, fit.low_error, fit.high, fit.high_error, fit.value_at_low,
                              fit.value_at_high, fit.slopes[0], fit.slopes[1], fit.slopes[2],
                              fit.chi_squared, double(fit.degrees_of_freedom), fit.error_scale}) {
@@ -150,12 +183,14 @@ inline void report_fits(const std::vector<CurveFit>& fits, const std::string& pa
   for (const CurveFit& f : fits) {
     if (f.curve != previous) std::fprintf(out, "%s (%zu densities)\n", f.curve->label().c_str(), f.curve->density.size());
     previous = f.curve;
-    const char* name = f.observable == "psi8" ? "Psi8 rises" : "P_xy/T flat";
+    const char* name = f.observable == "pressure_lateral"  ? "P_xy/T flat"
+                       : f.shape == SegmentShape::step ? "Psi8 rises"
+                                                       : "Psi8 bends";
     if (!f.fit) {
-      std::fprintf(out, "  %-12s no fit: %s\n", name, f.skipped.c_str());
+      std::fprintf(out, "  %-11s no fit: %s\n", name, f.skipped.c_str());
       continue;
     }
-    std::fprintf(out, "  %-12s from rho = %.4f +- %.4f to %.4f +- %.4f  (chi2/dof = %.3g/%d)\n", name,
+    std::fprintf(out, "  %-11s from rho = %.4f +- %.4f to %.4f +- %.4f  (chi2/dof = %.3g/%d)\n", name,
                  f.fit->low, f.fit->low_error, f.fit->high, f.fit->high_error, f.fit->chi_squared,
                  f.fit->degrees_of_freedom);
   }

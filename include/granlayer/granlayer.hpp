@@ -59,3 +59,5 @@
 #include "granlayer/observe/temperature.hpp"
 #include "granlayer/observe/velocity_distribution.hpp"
 #include "granlayer/observe/xy_bins.hpp"
+
+#include "granlayer/analysis/three_segment_fit.hpp"

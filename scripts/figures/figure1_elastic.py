@@ -37,14 +37,23 @@ def main(sweep_path, fits_path, out_path):
                   mfc="none", label=r"$P_{xy}\sigma^3/kT$")
     right.errorbar(c["density"], c["psi8"], c["psi8_error"], fmt="s", color="tab:blue",
                    mfc="none", label=r"$\Psi_8$")
-    psi_fit = fits.get((key, "psi8"))
-    pressure_fit = fits.get((key, "pressure_lateral"))
+    psi_fit = fits.get((key, "psi8", "step"))
+    psi_general = fits.get((key, "psi8", "general"))
+    pressure_fit = fits.get((key, "pressure_lateral", "plateau"))
     if pressure_fit:
         left.plot(rho, sweep_data.fit_model(pressure_fit, rho), "-", color="tab:red", lw=0.8)
+        left.axvspan(pressure_fit["low"], pressure_fit["high"], color="tab:red", alpha=0.10,
+                     label=r"plateau of $P/T$: %.3f–%.3f" % (pressure_fit["low"], pressure_fit["high"]))
+    if psi_general:
+        right.plot(rho, sweep_data.fit_model(psi_general, rho), "--", color="tab:blue", lw=0.8)
+        for x in (psi_general["low"], psi_general["high"]):
+            left.axvline(x, color="tab:blue", ls="--", lw=0.8)
+        left.plot([], [], "--", color="tab:blue", lw=0.8,
+                  label=r"$\Psi_8$, sloped ends: %.3f–%.3f" % (psi_general["low"], psi_general["high"]))
     if psi_fit:
         right.plot(rho, sweep_data.fit_model(psi_fit, rho), "-", color="tab:blue", lw=0.8)
         left.axvspan(psi_fit["low"], psi_fit["high"], color="tab:blue", alpha=0.12,
-                     label=r"window from $\Psi_8$: %.3f–%.3f" % (psi_fit["low"], psi_fit["high"]))
+                     label=r"$\Psi_8$, flat ends: %.3f–%.3f" % (psi_fit["low"], psi_fit["high"]))
     for x in PAPER_WINDOW:
         left.axvline(x, color="0.4", ls=":", lw=1)
     left.plot([], [], ":", color="0.4", label="paper: %.2f–%.2f" % PAPER_WINDOW)

@@ -31,20 +31,25 @@ def main(elastic_csv, elastic_fit, driven_csv, driven_fit, out):
         name = "elastic" if c["forcing"] == "none" else f"e = {c['e']}"
         line = a.errorbar(c["density"], c["psi8"], c["psi8_error"], fmt="o", ms=3.5, mfc="none",
                           label=name)
-        fit = fits.get((key, "psi8"))
+        fit = fits.get((key, "psi8", "step"))
+        general = fits.get((key, "psi8", "general"))
         if fit:
             rho = np.linspace(c["density"].min(), c["density"].max(), 300)
             a.plot(rho, sweep_data.fit_model(fit, rho), "-", lw=0.8, color=line[0].get_color())
-            windows.append((float(c["e"]), fit))
+        if fit and general:
+            windows.append((float(c["e"]), fit, general))
     a.set_xlabel(r"$\rho$")
     a.set_ylabel(r"$\Psi_8$")
     a.legend(fontsize=8)
     a.set_title("A: global kicks, e = e_wall", fontsize=10)
     if windows:
         e = np.array([w[0] for w in windows])
-        for edge, marker, name in (("low", "v", "lower knot"), ("high", "^", "upper knot")):
-            b.errorbar(1 - e, [w[1][edge] for w in windows], [w[1][edge + "_error"] for w in windows],
-                       fmt=marker, label=name, capsize=2)
+        for index, fill, shape in ((1, "full", "flat ends"), (2, "none", "sloped ends")):
+            for edge, marker, colour in (("low", "v", "tab:blue"), ("high", "^", "tab:red")):
+                b.errorbar(1 - e + (index - 1) * 0.003, [w[index][edge] for w in windows],
+                           [w[index][edge + "_error"] for w in windows], fmt=marker, color=colour,
+                           mfc=colour if fill == "full" else "none", capsize=2,
+                           label=f"{'lower' if edge == 'low' else 'upper'} knot, {shape}")
     b.set_xlabel(r"$1 - e$")
     b.set_ylabel(r"$\rho$ at the knots of the $\Psi_8$ fit")
     b.legend(fontsize=8)

@@ -4,9 +4,10 @@
 A: colour map of the energy input W_in (the plates' work per unit area and time, both plates),
 with the sphere centres at the middle of the averaging window marked +. B: energy input,
 horizontal temperature and density along a line through the ordered region, each divided by its
-largest value on the line (the paper's a*(x) = a(x)/a_max). The line runs along x through the
-bin row where the local order psi8, smoothed over about 2 sigma, is largest; each profile is the
-mean over a strip 2 sigma wide.
+largest value on the line (the paper's a*(x) = a(x)/a_max). The box is periodic, so the maps are
+shifted to put the spot where the local order psi8, smoothed over about 2 sigma, is largest in
+the middle; the line runs along x through it. Each profile is the mean over a strip 2 sigma wide,
+smoothed over 2 sigma along the line.
 
     /usr/bin/python3 scripts/figures/figure6_vibrated.py FIELDS.csv POSITIONS.csv OUT.png [SIGMA]
 
@@ -55,7 +56,12 @@ def main(fields, positions, out, sigma=1.19063e-3):
     side = (xs[-1] - xs[0]) / sigma + bin_size
     strip = max(1, int(round(1.0 / bin_size)))  # ±1 sigma
     order = smooth_periodic(maps["psi8"], strip)
-    row = int(np.unravel_index(np.nanargmax(order), order.shape)[0])
+    # The box is periodic: shift it so the most ordered spot sits in the middle of the map.
+    peak_y, peak_x = np.unravel_index(np.nanargmax(order), order.shape)
+    shift_y, shift_x = len(ys) // 2 - peak_y, len(xs) // 2 - peak_x
+    maps = {k: np.roll(np.roll(m, shift_y, 0), shift_x, 1) for k, m in maps.items()}
+    centres = centres + np.array([shift_x, shift_y]) * bin_size
+    row = len(ys) // 2
     rows = [(row + k) % len(ys) for k in range(-strip, strip + 1)]
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.8), gridspec_kw={"width_ratios": [1.1, 1]})
@@ -64,7 +70,7 @@ def main(fields, positions, out, sigma=1.19063e-3):
                      interpolation="nearest")
     fig.colorbar(image, ax=a, label=r"$W_{in}$ (W/m$^2$)", shrink=0.85)
     a.plot(centres[:, 0] % side, centres[:, 1] % side, "+", color="white", ms=2.5, mew=0.4)
-    a.axhline(ys[row] / sigma, color="red", lw=0.8)
+    a.axhline((row + 0.5) * bin_size, color="red", lw=0.8)
     a.set_xlabel(r"$x^* = x/\sigma$")
     a.set_ylabel(r"$y^* = y/\sigma$")
     a.set_title("A: energy input and sphere centres", fontsize=10)
@@ -76,7 +82,7 @@ def main(fields, positions, out, sigma=1.19063e-3):
         with warnings.catch_warnings():  # a column of empty bins has no mean: nan
             warnings.simplefilter("ignore", RuntimeWarning)
             profile = np.nanmean(maps[name][rows, :], axis=0)
-        smoothed = np.convolve(np.nan_to_num(profile), np.ones(2 * strip + 1) / (2 * strip + 1), "same")
+        smoothed = np.mean([np.roll(np.nan_to_num(profile), k) for k in range(-strip, strip + 1)], axis=0)
         b.plot(x_star, smoothed / np.nanmax(smoothed), marker + "-", ms=3, lw=0.7,
                mfc="black" if name == "power_in" else "none", color="black", label=label)
     b.set_xlabel(r"$x^* = x/\sigma$ along the red line")
@@ -85,7 +91,8 @@ def main(fields, positions, out, sigma=1.19063e-3):
     b.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=150)
-    print(f"figure6_vibrated.py: wrote {out} (profile line at y* = {ys[row] / sigma:.1f})")
+    print(f"figure6_vibrated.py: wrote {out} (map shifted by ({shift_x * bin_size:.1f}, "
+          f"{shift_y * bin_size:.1f}) sigma to centre the ordered region)")
 
 
 if __name__ == "__main__":

@@ -19,7 +19,8 @@ def read_rows(*paths):
 def curves(rows):
     """Rows grouped into curves as granlayer-sweep groups them: {identity: arrays by density}.
 
-    Seeds at one density are averaged and their errors combined as independent, as the fit does.
+    Seeds at one density are averaged; the error of the mean is the larger of their error bars
+    combined as independent and their scatter (s/sqrt(k)), as granlayer-sweep's fit does.
     """
     grouped = defaultdict(lambda: defaultdict(list))
     for row in rows:
@@ -28,9 +29,14 @@ def curves(rows):
     for identity, by_density in grouped.items():
         rho = np.array(sorted(by_density))
         def combine(name):
-            values = [np.mean([float(r[name]) for r in by_density[d]]) for d in rho]
-            errors = [np.sqrt(sum(float(r[name + "_error"]) ** 2 for r in by_density[d]))
-                      / len(by_density[d]) for d in rho]
+            values, errors = [], []
+            for d in rho:
+                v = np.array([float(r[name]) for r in by_density[d]])
+                e = np.array([float(r[name + "_error"]) for r in by_density[d]])
+                own = np.sqrt(np.sum(e**2)) / len(v)
+                between = np.std(v, ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0
+                values.append(v.mean())
+                errors.append(max(own, between))
             return np.array(values), np.array(errors)
         psi8, psi8_error = combine("psi8")
         pressure, pressure_error = combine("pressure_lateral")
@@ -41,12 +47,15 @@ def curves(rows):
 
 
 def read_fits(path):
-    """{(identity, observable): fit row with numbers as floats}."""
+    """{(identity, observable, shape): fit row with numbers as floats}.
+
+    shape is "step" or "general" for psi8 and "plateau" for pressure_lateral."""
     fits = {}
     for row in read_rows(path):
         identity = tuple(row[c] for c in CURVE_COLUMNS)
-        numbers = {k: float(v) for k, v in row.items() if k not in CURVE_COLUMNS + ["observable"]}
-        fits[(identity, row["observable"])] = numbers
+        numbers = {k: float(v) for k, v in row.items()
+                   if k not in CURVE_COLUMNS + ["observable", "shape"]}
+        fits[(identity, row["observable"], row["shape"])] = numbers
     return fits
 
 

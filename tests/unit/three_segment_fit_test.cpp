@@ -1,21 +1,24 @@
 // Unit tests for granlayer/analysis/three_segment_fit.hpp.
 //
 // The data imitate a density scan of a thin layer: densities 0.70 to 0.82 in steps of 0.005,
-// Ψ8 rising from 0.1 to 0.7 across the coexistence region (a step), P/T flat across it (a
-// plateau). Noise-free data must give back the model to rounding; the statistical checks use
-// fixed seeds, with bounds derived in each test from the spread expected of a correct fit.
+// Ψ8 rising from 0.1 to 0.7 across the coexistence region (a step, or, with the liquid and
+// crystal branches still rising, the general shape), P/T flat across it (a plateau). Noise-free
+// data must give back the model to rounding; the statistical checks use fixed seeds, with bounds
+// derived in each test from the spread expected of a correct fit.
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "granlayer/analysis/detail/three_segment_fit_sums.hpp"
 #include "granlayer/analysis/three_segment_fit.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
@@ -47,6 +50,31 @@ Curve psi8_step(double x1, double x2) { return {x1, x2, 0.1, 0.0, 0.6 / (x2 - x1
 
 // P/T-like: rising in the liquid, flat at coexistence, rising faster in the crystal.
 Curve pressure_plateau(double x1, double x2) { return {x1, x2, 12.0, 150.0, 0.0, 600.0}; }
+
+// Ψ8-like with no flat segment: 0.1 at x1 and 0.6 at x2, the liquid below rising slowly and the
+// crystal above still ordering.
+Curve psi8_rising(double x1, double x2) { return {x1, x2, 0.1, 1.0, 0.5 / (x2 - x1), 3.0}; }
+
+// Each shape's curve with knots between the scan points, and a noise level that leaves the knots
+// well determined.
+Curve curve_of(SegmentShape shape) {
+  switch (shape) {
+    case SegmentShape::step:
+      return psi8_step(0.7537, 0.7712);
+    case SegmentShape::plateau:
+      return pressure_plateau(0.7537, 0.7712);
+    case SegmentShape::general:
+      break;
+  }
+  return psi8_rising(0.7537, 0.7712);
+}
+double noise_of(SegmentShape shape) { return shape == SegmentShape::plateau ? 0.15 : 0.02; }
+
+constexpr SegmentShape all_shapes[] = {SegmentShape::step, SegmentShape::plateau,
+                                       SegmentShape::general};
+
+// Densities off the regular scan, one or more on every segment.
+const std::vector<double> off_scan{0.7123, 0.7512, 0.7633, 0.7781, 0.8137};
 
 // Densities 0.700, 0.705, ..., 0.820 (25 points).
 std::vector<double> density_scan(double spacing = 0.005) {
@@ -111,7 +139,7 @@ TEST_CASE("three-segment fit recovers a noise-free step", "[three_segment_fit]")
   // Knots on data points, and data points off the regular scan on every segment.
   const Curve curve = psi8_step(0.75, 0.77);
   std::vector<double> x = density_scan();
-  for (const double extra : {0.7123, 0.7512, 0.7633, 0.7781, 0.8137}) x.push_back(extra);
+  x.insert(x.end(), off_scan.begin(), off_scan.end());
   const std::vector<double> y = values(curve, x);
   const ThreeSegmentFit fit =
       fit_three_segments(x, y, {}, SegmentShape::step, {.bootstrap_samples = 10});
@@ -128,7 +156,7 @@ TEST_CASE("three-segment fit recovers a noise-free step", "[three_segment_fit]")
 TEST_CASE("three-segment fit recovers a noise-free plateau", "[three_segment_fit]") {
   const Curve curve = pressure_plateau(0.75, 0.77);
   std::vector<double> x = density_scan();
-  for (const double extra : {0.7123, 0.7512, 0.7633, 0.7781, 0.8137}) x.push_back(extra);
+  x.insert(x.end(), off_scan.begin(), off_scan.end());
   const std::vector<double> y = values(curve, x);
   // With error bars: the weights change nothing when the model fits exactly.
   const std::vector<double> error(x.size(), 0.1);
@@ -141,6 +169,55 @@ TEST_CASE("three-segment fit recovers a noise-free plateau", "[three_segment_fit
   CHECK_THAT(fit.error_scale, WithinULP(1.0, 0));
   CHECK_THAT(fit.low_error, WithinULP(0.0, 0));
   CHECK_THAT(fit.high_error, WithinULP(0.0, 0));
+}
+
+TEST_CASE("three-segment fit recovers a noise-free general shape", "[three_segment_fit]") {
+  const Curve curve = psi8_rising(0.75, 0.77);
+  std::vector<double> x = density_scan();
+  x.insert(x.end(), off_scan.begin(), off_scan.end());
+  const std::vector<double> y = values(curve, x);
+  const ThreeSegmentFit fit =
+      fit_three_segments(x, y, {}, SegmentShape::general, {.bootstrap_samples = 10});
+  CHECK(fit.shape == SegmentShape::general);
+  check_recovers(fit, curve, 1e-6);
+  CHECK(fit.degrees_of_freedom == int(x.size()) - 6);
+  CHECK(fit.chi_squared < 1e-12);
+  CHECK_THAT(fit.error_scale, WithinULP(1.0, 0));
+  CHECK(fit.low_error < 1e-6);
+  CHECK(fit.high_error < 1e-6);
+
+  // Why the shape exists: a step levels the still-rising crystal at its mean, which the middle
+  // segment reaches only above the kink. The bias, 0.003 here, is about three times the knot's
+  // statistical error at the noise of the tests below (about 0.001); the check asks for twice.
+  const ThreeSegmentFit step =
+      fit_three_segments(x, y, {}, SegmentShape::step, {.bootstrap_samples = 0});
+  CHECK(step.high > curve.x2 + 0.002);
+}
+
+TEST_CASE("three-segment fit: the general shape fits a step or a plateau as they do",
+          "[three_segment_fit]") {
+  // The general shape contains the other two, so on their noise-free data it must find the same
+  // knots, with the flat segments flat to the precision slopes are recovered with elsewhere
+  // (1e-6 of the largest slope). A general fit that kept a flat top would not pass the
+  // recovery test above; one that could not flatten would miss the knots here.
+  const std::vector<double> x = density_scan();
+  const ThreeSegmentFitOptions options{.bootstrap_samples = 0};
+  for (const SegmentShape shape : {SegmentShape::step, SegmentShape::plateau}) {
+    const Curve curve = curve_of(shape);
+    const std::vector<double> y = values(curve, x);
+    const ThreeSegmentFit own = fit_three_segments(x, y, {}, shape, options);
+    const ThreeSegmentFit general = fit_three_segments(x, y, {}, SegmentShape::general, options);
+    INFO((shape == SegmentShape::step ? "step" : "plateau") << " data");
+    CHECK_THAT(general.low, WithinAbs(own.low, 1e-6));
+    CHECK_THAT(general.high, WithinAbs(own.high, 1e-6));
+    CHECK_THAT(general.low, WithinAbs(curve.x1, 1e-6));
+    CHECK_THAT(general.high, WithinAbs(curve.x2, 1e-6));
+    const double largest = std::max({std::abs(curve.below), curve.between, curve.above});
+    for (std::size_t k = 0; k < 3; ++k) {
+      CHECK_THAT(general.slopes[k], WithinAbs(own.slopes[k], 1e-6 * largest));
+    }
+    CHECK(general.degrees_of_freedom == int(x.size()) - 6);
+  }
 }
 
 TEST_CASE("three-segment fit finds knots between the data points", "[three_segment_fit]") {
@@ -159,6 +236,12 @@ TEST_CASE("three-segment fit finds knots between the data points", "[three_segme
                                                    {.bootstrap_samples = 0});
     check_recovers(fit, curve, 1e-6);
   }
+  SECTION("general") {
+    const Curve curve = psi8_rising(0.7537, 0.7712);
+    const ThreeSegmentFit fit = fit_three_segments(x, values(curve, x), {}, SegmentShape::general,
+                                                   {.bootstrap_samples = 0});
+    check_recovers(fit, curve, 1e-6);
+  }
 }
 
 TEST_CASE("three-segment fit: knots are unbiased and bootstrap errors match their spread",
@@ -168,15 +251,16 @@ TEST_CASE("three-segment fit: knots are unbiased and bootstrap errors match thei
   // match the observed standard deviation of the knots.
   //
   // The tolerance of that ratio: the observed standard deviation of 200 roughly normal values
-  // is uncertain by 1/√(2·199) ≈ 5 %; the mean of 200 bootstrap errors (20 refits each) by
-  // about 1 %. Where the error bars are right, error_scale = max(1, √(χ²/ν)) inflates the
-  // bootstrap on average by E[max(0, Z)]/√(2ν) ≈ 6 % (ν ≈ 20); and the bootstrap of a nonlinear
-  // estimate is only first-order right. [0.7, 1.4] is about ±6 standard deviations around the
-  // expected 1.0–1.06. Errors wrong in kind fall far outside: no refit (0), variances for
-  // deviations (< 0.01), error bars half the noise used without error_scale (0.5).
+  // is uncertain by 1/√(2·199) ≈ 5 %. Each reported error is the standard deviation of B refits
+  // (20; 10 for the slower general shape), low on average by the factor c4(B) (1.3 %, 2.7 %),
+  // and the mean of 200 of them is uncertain by about 1/√(2·(B − 1)·200) (1 %, 2 %). Where the
+  // error bars are right, error_scale = max(1, √(χ²/ν)) inflates the bootstrap on average by
+  // E[max(0, Z)]/√(2ν) ≈ 6 % (ν = 19 to 21); and the bootstrap of a nonlinear estimate is only
+  // first-order right. [0.7, 1.4] lies at least 5 standard deviations from the expected
+  // 0.97–1.06. Errors wrong in kind fall far outside: no refit (0), variances for deviations
+  // (< 0.01), error bars half the noise used without error_scale (0.5).
   const std::vector<double> x = density_scan();
   const int realizations = 200;
-  const ThreeSegmentFitOptions base{.bootstrap_samples = 20, .grid = 30};
 
   struct Case {
     const char* name;
@@ -184,13 +268,18 @@ TEST_CASE("three-segment fit: knots are unbiased and bootstrap errors match thei
     Curve curve;
     double noise;
     double stated;  // error bars given to the fit, 0 for none
+    int refits;     // bootstrap samples per fit
   };
   const Case cases[] = {
-      {"step, error bars half the noise", SegmentShape::step, psi8_step(0.7537, 0.7712), 0.02,
-       0.01},
-      {"step without error bars", SegmentShape::step, psi8_step(0.7537, 0.7712), 0.02, 0.0},
+      {"step, error bars half the noise", SegmentShape::step, psi8_step(0.7537, 0.7712), 0.02, 0.01,
+       20},
+      {"step without error bars", SegmentShape::step, psi8_step(0.7537, 0.7712), 0.02, 0.0, 20},
       {"plateau, error bars as the noise", SegmentShape::plateau, pressure_plateau(0.7537, 0.7712),
-       0.15, 0.15},
+       0.15, 0.15, 20},
+      {"general, error bars as the noise", SegmentShape::general, psi8_rising(0.7537, 0.7712), 0.02,
+       0.02, 10},
+      {"general without error bars", SegmentShape::general, psi8_rising(0.7537, 0.7712), 0.02, 0.0,
+       10},
   };
   for (const Case& c : cases) {
     SECTION(c.name) {
@@ -201,8 +290,8 @@ TEST_CASE("three-segment fit: knots are unbiased and bootstrap errors match thei
       for (int r = 0; r < realizations; ++r) {
         std::vector<double> y = truth;
         for (double& v : y) v += c.noise * random.normal();
-        ThreeSegmentFitOptions options = base;
-        options.seed = std::uint64_t(r) + 1;
+        const ThreeSegmentFitOptions options{
+            .bootstrap_samples = c.refits, .seed = std::uint64_t(r) + 1, .grid = 30};
         const ThreeSegmentFit fit = fit_three_segments(x, y, error, c.shape, options);
         lows.push_back(fit.low);
         highs.push_back(fit.high);
@@ -224,6 +313,46 @@ TEST_CASE("three-segment fit: knots are unbiased and bootstrap errors match thei
       }
     }
   }
+}
+
+TEST_CASE("three-segment fit: a general knot between equal slopes shows in its error",
+          "[three_segment_fit]") {
+  // Ψ8 with one kink: the crystal goes on at the slope of the coexistence region, so the data
+  // fix one knot and the other joins two equal slopes where only the noise places it. Either
+  // knot can take the kink, so both scatter over the few hundredths of density on either side
+  // of it; on the same scans with the crystal's kink, both are held to about 0.001. Averaged
+  // over 20 scans (each reported error scatters by about half its size from scan to scan, so a
+  // mean is good to ~10 %), the errors must grow fivefold, where about tenfold is expected. A
+  // fit that pinned the loose knot (at a grid end, say) would report a small error and fail.
+  const std::vector<double> x = density_scan();
+  const Curve kinked = psi8_rising(0.7537, 0.7712);
+  Curve straight = kinked;
+  straight.above = straight.between;
+  const double noise = 0.02;
+  const std::vector<double> error(x.size(), noise);
+  const int scans = 20;
+  Random random(8);
+  double held_low = 0, held_high = 0, loose_low = 0, loose_high = 0;
+  for (int r = 0; r < scans; ++r) {
+    std::vector<double> z(x.size());
+    for (double& v : z) v = random.normal();
+    const ThreeSegmentFitOptions options{
+        .bootstrap_samples = 10, .seed = std::uint64_t(r) + 1, .grid = 30};
+    const auto fit = [&](const Curve& curve) {
+      std::vector<double> y = values(curve, x);
+      for (std::size_t i = 0; i < y.size(); ++i) y[i] += noise * z[i];
+      return fit_three_segments(x, y, error, SegmentShape::general, options);
+    };
+    const ThreeSegmentFit held = fit(kinked), loose = fit(straight);
+    held_low += held.low_error / scans;
+    held_high += held.high_error / scans;
+    loose_low += loose.low_error / scans;
+    loose_high += loose.high_error / scans;
+  }
+  INFO("mean errors with the kink " << held_low << ", " << held_high << "; without " << loose_low
+                                    << ", " << loose_high);
+  CHECK(loose_low > 5 * held_low);
+  CHECK(loose_high > 5 * held_high);
 }
 
 TEST_CASE("three-segment fit scales errors by the misfit", "[three_segment_fit]") {
@@ -283,10 +412,9 @@ TEST_CASE("three-segment fit weights each point by 1/error²", "[three_segment_f
   // Weights of 1/e, or none, move the knots by a fair fraction of those errors.
   const std::vector<double> x = density_scan();
   Random random(4);
-  for (const SegmentShape shape : {SegmentShape::step, SegmentShape::plateau}) {
-    const Curve curve =
-        shape == SegmentShape::step ? psi8_step(0.7537, 0.7712) : pressure_plateau(0.7537, 0.7712);
-    const double noise = shape == SegmentShape::step ? 0.02 : 0.15;
+  for (const SegmentShape shape : all_shapes) {
+    const Curve curve = curve_of(shape);
+    const double noise = noise_of(shape);
     std::vector<double> y = values(curve, x), error(x.size(), noise);
     for (double& v : y) v += noise * random.normal();
     std::vector<double> xd = x, yd = y, ed = error;
@@ -314,10 +442,9 @@ TEST_CASE("three-segment fit weights each point by 1/error²", "[three_segment_f
 TEST_CASE("three-segment fit does not depend on the order of the points", "[three_segment_fit]") {
   const std::vector<double> x = density_scan();
   Random random(3);
-  for (const SegmentShape shape : {SegmentShape::step, SegmentShape::plateau}) {
-    const Curve curve =
-        shape == SegmentShape::step ? psi8_step(0.7537, 0.7712) : pressure_plateau(0.7537, 0.7712);
-    const double noise = shape == SegmentShape::step ? 0.02 : 0.15;
+  for (const SegmentShape shape : all_shapes) {
+    const Curve curve = curve_of(shape);
+    const double noise = noise_of(shape);
     std::vector<double> y = values(curve, x), error;
     for (double& v : y) v += noise * random.normal();
     for (std::size_t i = 0; i < x.size(); ++i)
@@ -359,7 +486,7 @@ TEST_CASE("three-segment fit of data that do not fix the knots stays well define
   // in order, and the flat line.
   const std::vector<double> x = density_scan();
   const std::vector<double> y(x.size(), 0.4);
-  for (const SegmentShape shape : {SegmentShape::step, SegmentShape::plateau}) {
+  for (const SegmentShape shape : all_shapes) {
     const ThreeSegmentFit fit = fit_three_segments(x, y, {}, shape, {.bootstrap_samples = 5});
     CHECK(fit.low >= x.front());
     CHECK(fit.high <= x.back());
@@ -368,6 +495,45 @@ TEST_CASE("three-segment fit of data that do not fix the knots stays well define
     CHECK_THAT(fit(0.76), WithinAbs(0.4, 1e-12));
     CHECK(std::isfinite(fit.low_error));
     CHECK(std::isfinite(fit.high_error));
+  }
+}
+
+TEST_CASE("three-segment sums leave out a column the others determine", "[three_segment_fit]") {
+  // One point below t1 and none between the knots: B0 (non-zero at that point only), B1 (t2 − t1
+  // at every other point) and the constant are collinear, so B0 or B1 carries no information.
+  // B0, with the smaller sum of squares about its mean (one point against six), must get slope
+  // 0 exactly, and the rest must be the fit without it: to rounding from the direct sums, to
+  // the running sums' rounding level from those (as the knot search sees them). Taking the
+  // collinear column in would instead give slopes of order 1/rounding.
+  using granlayer::detail::direct_solution;
+  using granlayer::detail::FreeSlopes;
+  using granlayer::detail::LinearSolution;
+  granlayer::detail::SegmentPoints p;
+  p.centre = 0.76;
+  p.half_range = 0.06;
+  for (const double x : {0.70, 0.74, 0.75, 0.77, 0.79, 0.80, 0.82}) {
+    p.u.push_back(x - p.centre);
+    p.w.push_back(1.0);
+  }
+  const std::vector<double> y{0.13, 0.31, 0.37, 0.52, 0.61, 0.68, 0.83};
+  const double t1 = 0.71 - p.centre, t2 = 0.73 - p.centre;
+  const FreeSlopes all{true, true, true}, without_first{false, true, true};
+  const granlayer::detail::RunningSums r = granlayer::detail::running_sums(p, y);
+
+  const LinearSolution reference = direct_solution(p, y, r.y_mean, without_first, t1, t2);
+  const LinearSolution direct = direct_solution(p, y, r.y_mean, all, t1, t2);
+  const LinearSolution searched = granlayer::detail::solve_columns(
+      granlayer::detail::running_columns(r, all, t1, 1, t2, 1), r.w.back(), r.wv.back(), r.wvv,
+      r.tolerance);
+  REQUIRE(reference.chi_squared > 1e-4);  // a real residual: the comparison means something
+  for (const LinearSolution* s : {&direct, &searched}) {
+    const double precision = s == &direct ? 1e-12 : 1e-9;
+    CHECK_THAT(s->slope[0], WithinULP(0.0, 0));
+    for (std::size_t k = 1; k < 3; ++k) {
+      CHECK_THAT(s->slope[k], WithinRel(reference.slope[k], precision));
+    }
+    CHECK_THAT(s->intercept, WithinAbs(reference.intercept, precision));
+    CHECK_THAT(s->chi_squared, WithinRel(reference.chi_squared, precision));
   }
 }
 
@@ -391,11 +557,18 @@ TEST_CASE("three-segment fit rejects bad input, naming the parameter", "[three_s
 
   check_parameter_error(fit(x, shorter, {}), "y");
   check_parameter_error(fit(x, y, std::vector<double>(x.size() + 1, 0.01)), "y_error");
-  // One more point than parameters: 5 for a step, 6 for a plateau.
-  const std::vector<double> x5(x.begin(), x.begin() + 5), y5(y.begin(), y.begin() + 5);
+  // One more point than parameters: 5 for a step, 6 for a plateau, 7 for the general shape.
+  const auto first = [](const std::vector<double>& v, std::ptrdiff_t n) {
+    return std::vector<double>(v.begin(), v.begin() + n);
+  };
   check_parameter_error(fit({0.7, 0.71, 0.72, 0.73}, {1, 2, 3, 4}, {}), "x");
-  CHECK_NOTHROW(fit(x5, y5, {})());
-  check_parameter_error(fit(x5, y5, {}, SegmentShape::plateau), "x");
+  CHECK_NOTHROW(fit(first(x, 5), first(y, 5), {})());
+  check_parameter_error(fit(first(x, 5), first(y, 5), {}, SegmentShape::plateau), "x");
+  CHECK_NOTHROW(fit(first(x, 6), first(y, 6), {}, SegmentShape::plateau)());
+  check_parameter_error(fit(first(x, 6), first(y, 6), {}, SegmentShape::general), "x");
+  CHECK_THROWS_WITH(fit(first(x, 6), first(y, 6), {}, SegmentShape::general)(),
+                    Contains("has 6 points; allowed: at least 7"));
+  CHECK_NOTHROW(fit(first(x, 7), first(y, 7), {}, SegmentShape::general)());
   check_parameter_error(fit({0.7, 0.7, 0.71, 0.72, 0.72, 0.71}, {1, 2, 3, 4, 5, 6}, {}), "x");
   check_parameter_error(fit(with(x, 3, nan), y, {}), "x");
   check_parameter_error(fit(with(x, 0, inf), y, {}), "x");
@@ -411,4 +584,5 @@ TEST_CASE("three-segment fit rejects bad input, naming the parameter", "[three_s
   check_parameter_error(fit(x, y, {}, SegmentShape::step, {.bootstrap_samples = 1}),
                         "bootstrap_samples");
   CHECK_NOTHROW(fit(x, y, error, SegmentShape::plateau, {.grid = 10})());
+  CHECK_NOTHROW(fit(x, y, error, SegmentShape::general, {.grid = 10})());
 }

@@ -6,7 +6,8 @@
 /// Ψ8 against density is flat (liquid), rises, and is flat again (crystal): a *step*. The
 /// pressure over temperature P/T rises, stays on the coexistence plateau, and rises again: a
 /// *plateau*. Either curve is fitted by a continuous model of three straight segments joined at
-/// knots x1 < x2, and the knots estimate the two coexisting densities.
+/// knots x1 < x2, and the knots estimate the two coexisting densities; where no segment is flat,
+/// the *general* shape leaves all three slopes free.
 ///
 /// For fixed knots the model is linear in its other parameters, so those are profiled out by
 /// weighted linear least squares and only the knots are searched: every pair on a uniform grid
@@ -26,15 +27,24 @@
 #include <utility>
 #include <vector>
 
+#include "granlayer/analysis/detail/three_segment_fit_sums.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 
 namespace granlayer {
 
-/// Which of the segments are flat.
+/// Which of the segments are flat (slope held at 0).
 enum class SegmentShape {
   step,     ///< flat, sloped, flat: y = a + s·clamp(x − x1, 0, x2 − x1) (Ψ8 against density)
   plateau,  ///< sloped, flat, sloped: y = c + s1·min(x − x1, 0) + s3·max(x − x2, 0) (P/T)
+  /// none flat: y = c + s1·min(x − x1, 0) + s2·clamp(x − x1, 0, x2 − x1) + s3·max(x − x2, 0).
+  /// For Ψ8 of a thin layer, which keeps rising with density above the coexistence window as
+  /// the crystal orders further: the flat top of `step` levels that rising branch at its mean,
+  /// which the middle segment reaches only beyond the kink, so x2 comes out too high; with the
+  /// outer segments free to slope, x2 stays on the kink. Six parameters, so at least 7 points.
+  /// A knot joining two segments of equal slope is no kink: where the data show no change of
+  /// slope, the noise alone places the knot (see fit_three_segments).
+  general,
 };
 
 /// Settings of fit_three_segments.
@@ -54,9 +64,9 @@ struct ThreeSegmentFit {
   double high_error = 0;           ///< bootstrap standard deviation of x2 (0 without bootstrap)
   double value_at_low = 0;         ///< the model at x1
   double value_at_high = 0;        ///< the model at x2
-  std::array<double, 3> slopes{};  ///< below x1, between, above x2; flat ones exactly 0
+  std::array<double, 3> slopes{};  ///< below x1, between, above x2; the shape's flat ones exactly 0
   double chi_squared = 0;          ///< Σ w·(y − model)², w = 1/y_error² (1 without errors)
-  int degrees_of_freedom = 0;      ///< points minus fitted parameters, knots included (4 or 5)
+  int degrees_of_freedom = 0;      ///< points minus fitted parameters, knots included (4, 5, 6)
   double error_scale = 1;          ///< √(χ²/dof) if above 1 and errors were given, else 1
 
   /// The fitted model at `x`; beyond the knots the outer segments continue as straight lines.
@@ -69,178 +79,32 @@ struct ThreeSegmentFit {
 
 namespace detail {
 
-// The points sorted by x, with x measured from the middle of its range: the running sums below
-// then carry no large offset, so sums over a segment (differences of running sums) keep their
-// precision.
-struct SegmentPoints {
-  std::vector<double> u;      // x − centre, ascending
-  std::vector<double> w;      // weights
-  std::vector<double> error;  // y errors, empty for an unweighted fit
-  double centre = 0;
-  double half_range = 0;
-};
-
-// Weighted sums of the knot-dependent columns of the design (one for a step, two for a plateau):
-// Σw·c, Σw·c², Σw·c·v per column, Σw·c₀·c₁, and whether any point has the column non-zero.
-struct ColumnSums {
-  std::array<double, 2> s{}, ss{}, sv{};
-  double cross = 0;
-  std::array<bool, 2> used{};
-};
-
-struct LinearSolution {
-  double chi_squared = 0;
-  double intercept = 0;
-  std::array<double, 2> slope{};
-};
-
-// Least squares for a constant plus the used columns, from their sums (sw = Σw, sv = Σw·v,
-// svv = Σw·v²). A column whose sum of squares about its mean is at most `tolerance` is taken as
-// absent, with slope 0: the data cannot tell it from the constant.
-inline LinearSolution solve_columns(const ColumnSums& c, double sw, double sv, double svv,
-                                    double tolerance) {
-  std::array<double, 2> css{}, b{};
-  std::array<bool, 2> active{};
-  for (std::size_t j = 0; j < 2; ++j) {
-    css[j] = c.ss[j] - c.s[j] * c.s[j] / sw;
-    b[j] = c.sv[j] - c.s[j] * sv / sw;
-    active[j] = c.used[j] && css[j] > tolerance;
+// The segments whose slopes `shape` fits: below x1, between the knots, above x2.
+inline FreeSlopes free_slopes(SegmentShape shape) {
+  switch (shape) {
+    case SegmentShape::step:
+      return {false, true, false};
+    case SegmentShape::plateau:
+      return {true, false, true};
+    case SegmentShape::general:
+      break;
   }
-  LinearSolution out;
-  if (active[0] && active[1]) {
-    const double c01 = c.cross - c.s[0] * c.s[1] / sw;
-    const double det = css[0] * css[1] - c01 * c01;
-    if (det > 1e-12 * css[0] * css[1]) {
-      out.slope[0] = (css[1] * b[0] - c01 * b[1]) / det;
-      out.slope[1] = (css[0] * b[1] - c01 * b[0]) / det;
-    } else {
-      active[css[0] >= css[1] ? 1 : 0] = false;  // collinear: keep the better-determined one
-    }
-  }
-  if (active[0] != active[1]) {
-    const std::size_t j = active[0] ? 0 : 1;
-    out.slope[j] = b[j] / css[j];
-  }
-  const double explained = out.slope[0] * b[0] + out.slope[1] * b[1];
-  out.chi_squared = std::max(0.0, svv - sv * sv / sw - explained);
-  out.intercept = (sv - out.slope[0] * c.s[0] - out.slope[1] * c.s[1]) / sw;
-  return out;
-}
-
-// Running sums over the sorted points of one data set y: entry k sums the first k points.
-// v = y − (weighted mean of y).
-struct RunningSums {
-  std::vector<double> w, wu, wuu, wv, wuv;
-  double wvv = 0;
-  double y_mean = 0;
-  double tolerance = 0;  // rounding level of sums of squares built from these
-};
-
-inline RunningSums running_sums(const SegmentPoints& p, const std::vector<double>& y) {
-  const std::size_t n = p.u.size();
-  RunningSums r;
-  double sw = 0, swy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sw += p.w[i];
-    swy += p.w[i] * y[i];
-  }
-  r.y_mean = swy / sw;
-  for (auto* s : {&r.w, &r.wu, &r.wuu, &r.wv, &r.wuv}) s->assign(n + 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double w = p.w[i], u = p.u[i], v = y[i] - r.y_mean;
-    r.w[i + 1] = r.w[i] + w;
-    r.wu[i + 1] = r.wu[i] + w * u;
-    r.wuu[i + 1] = r.wuu[i] + w * u * u;
-    r.wv[i + 1] = r.wv[i] + w * v;
-    r.wuv[i + 1] = r.wuv[i] + w * u * v;
-    r.wvv += w * v * v;
-  }
-  // Every column sum is a combination of terms bounded by Σw·(2·half_range)², each with a
-  // rounding error of up to n ulps; below that a column is indistinguishable from zero.
-  const double range = 2 * p.half_range;
-  r.tolerance = 8 * double(n + 1) * std::numeric_limits<double>::epsilon() * sw * range * range;
-  return r;
-}
-
-// Column sums at knots t1 < t2 (centred), where k1 and k2 points lie below t1 and t2, from the
-// running sums in O(1).
-inline ColumnSums running_columns(const RunningSums& r, SegmentShape shape, double t1,
-                                  std::size_t k1, double t2, std::size_t k2) {
-  const std::size_t n = r.w.size() - 1;
-  auto sum = [](const std::vector<double>& s, std::size_t a, std::size_t b) { return s[b] - s[a]; };
-  // Σw·(u − t), Σw·(u − t)², Σw·(u − t)·v over points [a, b).
-  auto shifted = [&](std::size_t a, std::size_t b, double t, double& s, double& ss, double& sv) {
-    const double w = sum(r.w, a, b), wu = sum(r.wu, a, b);
-    s = wu - t * w;
-    ss = sum(r.wuu, a, b) - 2 * t * wu + t * t * w;
-    sv = sum(r.wuv, a, b) - t * sum(r.wv, a, b);
-  };
-  ColumnSums c;
-  if (shape == SegmentShape::step) {
-    // u − t1 between the knots, t2 − t1 above.
-    shifted(k1, k2, t1, c.s[0], c.ss[0], c.sv[0]);
-    const double d = t2 - t1, w_above = sum(r.w, k2, n);
-    c.s[0] += d * w_above;
-    c.ss[0] += d * d * w_above;
-    c.sv[0] += d * sum(r.wv, k2, n);
-    c.used[0] = k1 < n;
-  } else {
-    // u − t1 below the first knot; u − t2 above the second.
-    shifted(0, k1, t1, c.s[0], c.ss[0], c.sv[0]);
-    shifted(k2, n, t2, c.s[1], c.ss[1], c.sv[1]);
-    c.used = {k1 > 0, k2 < n};
-  }
-  return c;
-}
-
-// The knot-dependent columns at one point (centred u).
-inline std::array<double, 2> columns_at(SegmentShape shape, double u, double t1, double t2) {
-  if (shape == SegmentShape::step) return {std::clamp(u - t1, 0.0, t2 - t1), 0.0};
-  return {std::min(u - t1, 0.0), std::max(u - t2, 0.0)};
-}
-
-// The linear part at knots t1 < t2, from sums over the points themselves (no running-sum
-// differences) and with χ² summed from the residuals: the accurate version for the result.
-inline LinearSolution direct_solution(const SegmentPoints& p, const std::vector<double>& y,
-                                      double y_mean, SegmentShape shape, double t1, double t2) {
-  ColumnSums c;
-  double sw = 0, sv = 0, svv = 0;
-  for (std::size_t i = 0; i < p.u.size(); ++i) {
-    const double w = p.w[i], v = y[i] - y_mean;
-    const auto col = columns_at(shape, p.u[i], t1, t2);
-    sw += w;
-    sv += w * v;
-    svv += w * v * v;
-    for (std::size_t j = 0; j < 2; ++j) {
-      c.s[j] += w * col[j];
-      c.ss[j] += w * col[j] * col[j];
-      c.sv[j] += w * col[j] * v;
-      c.used[j] = c.used[j] || col[j] != 0;
-    }
-    c.cross += w * col[0] * col[1];
-  }
-  LinearSolution out = solve_columns(c, sw, sv, svv, 0.0);
-  out.chi_squared = 0;
-  for (std::size_t i = 0; i < p.u.size(); ++i) {
-    const auto col = columns_at(shape, p.u[i], t1, t2);
-    const double r = y[i] - y_mean - out.intercept - out.slope[0] * col[0] - out.slope[1] * col[1];
-    out.chi_squared += p.w[i] * r * r;
-  }
-  return out;
+  return {true, true, true};
 }
 
 // Knots (centred) minimising the profile χ² of data set y: every pair of a uniform grid, then a
 // pattern search over the eight neighbours, halving the step when none improves, down to 1e-9
 // of the range. Ties keep the first pair met, scanning t1 and then t2 upwards.
 inline std::pair<double, double> search_knots(const SegmentPoints& p, const RunningSums& r,
-                                              SegmentShape shape, int grid) {
+                                              const FreeSlopes& free, int grid) {
   const double lo = p.u.front(), hi = p.u.back(), range = hi - lo;
   const auto below = [&](double t) {
     return std::size_t(std::lower_bound(p.u.begin(), p.u.end(), t) - p.u.begin());
   };
   const double sw = r.w.back(), sv = r.wv.back();
   const auto chi2 = [&](double t1, std::size_t k1, double t2, std::size_t k2) {
-    return solve_columns(running_columns(r, shape, t1, k1, t2, k2), sw, sv, r.wvv, r.tolerance)
+    return solve_columns<false>(running_columns(r, free, t1, k1, t2, k2), sw, sv, r.wvv,
+                                r.tolerance)
         .chi_squared;
   };
 
@@ -319,10 +183,21 @@ inline void check_finite_entries(const std::string& parameter, std::span<const d
 /// The knots lie in [min x, max x] with x1 < x2, and the local search refines them down to steps
 /// of 1e-9 of the range (the grid of `options.grid` intervals must resolve the segments for the
 /// global search to find the best minimum). The data do not always determine both: with no data
-/// beyond a plateau's knot, that outer slope is set to 0; with a single point beyond it, with no
-/// data between the knots, or with a zero fitted slope, moving the knot over some interval leaves
-/// χ² unchanged. The fit then returns the first best grid pair (scanning x1, then x2, upwards)
-/// refined, and the bootstrap errors show how loosely the knots are held.
+/// beyond a knot, that outer slope is set to 0; with a single point beyond it, with no data
+/// between the knots, or with the same fitted slope on both sides of a knot (for a step or a
+/// plateau, a zero fitted slope), moving the knot over some interval leaves χ² unchanged. The
+/// fit then returns the first best grid pair (scanning x1, then x2, upwards) refined, and the
+/// bootstrap errors show how loosely the knots are held. Any slope that the data cannot tell
+/// from the constant and the other slopes is set to 0.
+///
+/// For `general`, the usual such case is data with no change of slope at one of the knots (a
+/// crystal branch that goes on at the slope of the coexistence region, say): the noise alone
+/// places that knot, either knot may take the one real kink, and the bootstrap errors of both
+/// grow to the size of the interval they wander over, several times those of knots at real
+/// kinks. With fewer than 6 distinct x values, the data cannot fix the six parameters of
+/// `general` at all: any knots between suitable points fit equally well, and the slopes, though
+/// the model passes as close to the data, are arbitrary (huge where a knot ends up next to a
+/// point).
 ///
 /// Errors: each of `options.bootstrap_samples` synthetic data sets is refitted from scratch
 /// (global search included), and low_error, high_error are the standard deviations of the
@@ -333,9 +208,9 @@ inline void check_finite_entries(const std::string& parameter, std::span<const d
 /// residuals are smaller than the noise, are resampled with replacement onto the model.
 ///
 /// Throws ParameterError, naming the parameter, when x and y (or a non-empty y_error) differ in
-/// size, there are fewer than 5 points for a step or 6 for a plateau (one more than its
-/// parameters), x has fewer than 4 distinct values, a value is not finite, an error is not > 0,
-/// or an option is out of its range.
+/// size, there are fewer than 5 points for a step, 6 for a plateau or 7 for `general` (one more
+/// than its parameters), x has fewer than 4 distinct values, a value is not finite, an error is
+/// not positive, or an option is out of its range.
 [[nodiscard]] inline ThreeSegmentFit fit_three_segments(
     std::span<const double> x, std::span<const double> y, std::span<const double> y_error,
     SegmentShape shape, const ThreeSegmentFitOptions& options = {}) {
@@ -359,7 +234,9 @@ inline void check_finite_entries(const std::string& parameter, std::span<const d
                                 " values; allowed: none (unweighted) or as many as 'x' (" +
                                 std::to_string(n) + ")");
   }
-  const int parameters = shape == SegmentShape::step ? 4 : 5;
+  // The constant, the two knots and the free slopes.
+  const detail::FreeSlopes free = detail::free_slopes(shape);
+  const int parameters = 3 + static_cast<int>(std::count(free.begin(), free.end(), true));
   if (n < std::size_t(parameters) + 1) {
     detail::throw_fit_error("x", "has " + std::to_string(n) + " points; allowed: at least " +
                                      std::to_string(parameters + 1) + " for this shape");
@@ -399,9 +276,9 @@ inline void check_finite_entries(const std::string& parameter, std::span<const d
   }
 
   const detail::RunningSums sums = detail::running_sums(points, ys);
-  const auto [t1, t2] = detail::search_knots(points, sums, shape, options.grid);
+  const auto [t1, t2] = detail::search_knots(points, sums, free, options.grid);
   const double y_mean = sums.y_mean;
-  const detail::LinearSolution linear = detail::direct_solution(points, ys, y_mean, shape, t1, t2);
+  const detail::LinearSolution linear = detail::direct_solution(points, ys, y_mean, free, t1, t2);
 
   ThreeSegmentFit fit;
   fit.shape = shape;
@@ -410,13 +287,8 @@ inline void check_finite_entries(const std::string& parameter, std::span<const d
   fit.low = uncentred(t1);
   fit.high = uncentred(t2);
   fit.value_at_low = y_mean + linear.intercept;
-  if (shape == SegmentShape::step) {
-    fit.slopes = {0.0, linear.slope[0], 0.0};
-    fit.value_at_high = fit.value_at_low + linear.slope[0] * (t2 - t1);
-  } else {
-    fit.slopes = {linear.slope[0], 0.0, linear.slope[1]};
-    fit.value_at_high = fit.value_at_low;
-  }
+  fit.slopes = linear.slope;
+  fit.value_at_high = fit.value_at_low + linear.slope[1] * (t2 - t1);
   fit.chi_squared = linear.chi_squared;
   fit.degrees_of_freedom = static_cast<int>(n) - parameters;
   const double reduced = fit.chi_squared / fit.degrees_of_freedom;
@@ -425,8 +297,8 @@ inline void check_finite_entries(const std::string& parameter, std::span<const d
 
   std::vector<double> model(n), residual(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto col = detail::columns_at(shape, points.u[i], t1, t2);
-    model[i] = y_mean + linear.intercept + linear.slope[0] * col[0] + linear.slope[1] * col[1];
+    model[i] = y_mean + linear.intercept +
+               linear.linear_part(detail::columns_at(free, points.u[i], t1, t2));
     residual[i] = ys[i] - model[i];
   }
   // The model's constant makes the residuals sum to zero, so resampling them adds no offset.
@@ -439,7 +311,7 @@ inline void check_finite_entries(const std::string& parameter, std::span<const d
                               : model[i] + residual_scale * residual[random.below(n)];
     }
     const auto [low, high] =
-        detail::search_knots(points, detail::running_sums(points, synthetic), shape, options.grid);
+        detail::search_knots(points, detail::running_sums(points, synthetic), free, options.grid);
     lows.push_back(low);
     highs.push_back(high);
   }
