@@ -118,9 +118,10 @@ if(GRANLAYER_BUILD_TESTS)
       COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:granlayer-sweep> "-DMPIEXEC=${mpi_launch}"
         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi_checks
         -P ${PROJECT_SOURCE_DIR}/tests/programs/sweep_mpi_checks.cmake)
-    # Open MPI refuses to start as root unless told twice (CI runs as root).
+    # Open MPI refuses to start as root unless told twice (CI runs as root), and looks for ssh
+    # even on one machine unless told that it is alone (plm isolated).
     set_tests_properties(runner.sweep.mpi PROPERTIES LABELS runner
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_plm=isolated")
   endif()
   set_tests_properties(runner.sweep.restart_failure_shards runner.sweep.dry_run
     runner.sweep.refuses_contradiction runner.sweep.refuses_bad_range PROPERTIES LABELS runner)

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -198,8 +199,9 @@ int run_points(const std::vector<HardScene>& todo, const std::function<void(cons
 
 int main(int argc, char** argv) {
 #ifdef GRANLAYER_SWEEP_MPI
-  MpiSession mpi(argc, argv);
-  const int rank = mpi.rank(), ranks = mpi.size();
+  std::optional<MpiSession> mpi;
+  if (launched_by_mpi()) mpi.emplace(argc, argv);
+  const int rank = mpi ? mpi->rank() : 0, ranks = mpi ? mpi->size() : 1;
 #else
   [[maybe_unused]] const int rank = 0, ranks = 1;
 #endif
@@ -296,7 +298,7 @@ int main(int argc, char** argv) {
       if (dry_run) throw ParameterError("--dry-run", "--dry-run lists points: run it without mpirun");
       const std::string label = "granlayer-sweep[rank " + std::to_string(rank) + "]";
       try {
-        failed = run_points_mpi(mpi, points, out,
+        failed = run_points_mpi(*mpi, points, out,
                                 [&](const std::vector<HardScene>& mine, const auto& on_row) {
                                   return run_points(mine, on_row, jobs, label);
                                 });

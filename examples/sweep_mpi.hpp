@@ -21,6 +21,16 @@
 
 namespace granlayer::programs {
 
+/// Whether an MPI launcher (mpirun, mpiexec, srun) started this process. A program started
+/// alone runs without MPI at all: initialising MPI as a singleton would start Open MPI's daemon,
+/// which wants ssh even on one machine, and costs half a second.
+inline bool launched_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMI_RANK", "PMIX_RANK"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
 class MpiSession {
  public:
   MpiSession(int& argc, char**& argv) {
