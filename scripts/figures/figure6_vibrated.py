@@ -60,9 +60,19 @@ def main(fields, positions, out, sigma=1.19063e-3):
     peak_y, peak_x = np.unravel_index(np.nanargmax(order), order.shape)
     shift_y, shift_x = len(ys) // 2 - peak_y, len(xs) // 2 - peak_x
     maps = {k: np.roll(np.roll(m, shift_y, 0), shift_x, 1) for k, m in maps.items()}
+    order = np.roll(np.roll(order, shift_y, 0), shift_x, 1)
     centres = centres + np.array([shift_x, shift_y]) * bin_size
     row = len(ys) // 2
     rows = [(row + k) % len(ys) for k in range(-strip, strip + 1)]
+
+    # The ordered region and the liquid as the bimodal smoothed order splits them.
+    ordered, liquid = order > 0.5, order < 0.1
+    print(f"figure6_vibrated.py: ordered bins (smoothed psi8 > 0.5) cover {ordered.mean():.1%} of "
+          f"the box, liquid bins (< 0.1) {liquid.mean():.1%}; ordered / liquid means:")
+    for name, text in (("power_in", "energy input"), ("temperature_horizontal", "T_h"),
+                       ("number_density", "density")):
+        ratio = np.nanmean(maps[name][ordered]) / np.nanmean(maps[name][liquid])
+        print(f"  {text}: {ratio:.3f}")
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.8), gridspec_kw={"width_ratios": [1.1, 1]})
     extent = (0, side, 0, side)
