@@ -102,6 +102,15 @@ if(GRANLAYER_BUILD_TESTS)
   # for inelastic collisions, collision counts from the per-sphere defaults 20 and 100).
   set_tests_properties(runner.sweep.dry_run PROPERTIES PASS_REGULAR_EXPRESSION
     "12 points[^\n]*\nslab,1960,40,1.75,0.7,0.9,0.9,global-kick,inelastic,0.1,1,1,list,0.2,1e-05,39200,196000\n.*\nslab,2240,40,1.75,0.8,0.95,0.95,hot-wall,inelastic,0.1,1,1,list,0.2,1e-05,44800,224000\n$")
+  # --points: rows cross the command line's lists (two forcings); a repeated point runs once.
+  add_test(NAME runner.sweep.points
+    COMMAND granlayer-sweep --points ${PROJECT_SOURCE_DIR}/tests/programs/sweep_points_example.csv
+      --forcing global-kick,hot-wall --dry-run)
+  set_tests_properties(runner.sweep.points PROPERTIES PASS_REGULAR_EXPRESSION
+    "8 points[^\n]*\nslab,2016,40,1.75,0.72,0.95,0.95,global-kick,[^\n]*\n.*slab,2240,40,1.75,0.8,0.9,0.9,hot-wall,[^\n]*\n$")
+  add_test(NAME runner.sweep.refuses_bad_points
+    COMMAND granlayer-sweep --points ${PROJECT_SOURCE_DIR}/tests/programs/sweep_points_example.csv
+      --forcing global-kick --dissipation global-sink --dry-run)
   add_test(NAME runner.sweep.refuses_contradiction
     COMMAND granlayer-sweep --density 0.7 --forcing none,global-kick --out unused.csv)
   set_tests_properties(runner.sweep.refuses_contradiction PROPERTIES PASS_REGULAR_EXPRESSION
@@ -123,7 +132,12 @@ if(GRANLAYER_BUILD_TESTS)
     set_tests_properties(runner.sweep.mpi PROPERTIES LABELS runner
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_plm=isolated")
   endif()
-  set_tests_properties(runner.sweep.restart_failure_shards runner.sweep.dry_run
+  # The sink keeps collisions elastic, and the file's first row has e = 0.95: refused, with the
+  # file and line named.
+  set_tests_properties(runner.sweep.refuses_bad_points PROPERTIES PASS_REGULAR_EXPRESSION
+    "--points: [^\n]*sweep_points_example.csv, line 3: [^\n]*the global sink keeps collisions elastic")
+  set_tests_properties(runner.sweep.restart_failure_shards runner.sweep.dry_run runner.sweep.points
+    runner.sweep.refuses_bad_points
     runner.sweep.refuses_contradiction runner.sweep.refuses_bad_range PROPERTIES LABELS runner)
 endif()
 

@@ -4,6 +4,7 @@
 //   granlayer-sweep --density 0.70:0.82:0.01 --out elastic.csv --fit-out elastic_fit.csv
 //   granlayer-sweep --density 0.72:0.86:0.01 --e 0.9 --seed 1,2 --out driven.csv
 //                   --forcing global-kick,local-kick,hot-wall
+//   granlayer-sweep --points windows.csv --forcing global-kick --out driven.csv
 //   granlayer-sweep --fit-only elastic.csv driven.csv --fit-out windows.csv
 //
 // Every point is an independent run of hard_scene.hpp (granlayer-hard runs one with the same
@@ -20,6 +21,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -130,6 +132,58 @@ std::vector<HardScene> expand(const SweepRequest& request) {
   return points;
 }
 
+// --points FILE: a CSV whose header names some of density, e, e_wall, forcing, dissipation,
+// kick, seed. Each row sets those flags for itself (a cell may hold a START:STOP:STEP range); the
+// flags given on the command line apply to every row, and each row expands as a command line
+// would. Lines that are empty or start with '#' are skipped.
+std::vector<HardScene> expand_points_file(const std::string& path, const SweepRequest& request) {
+  std::ifstream in(path);
+  if (!in) throw ParameterError("--points", "--points: cannot read '" + path + "'");
+  std::vector<std::string> header;
+  std::vector<HardScene> points;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields = split_fields(line);
+    const std::string where = "--points: " + path + ", line " + std::to_string(number);
+    if (header.empty()) {
+      header = std::move(fields);
+      for (const std::string& name : header) {
+        if (!std::set<std::string>{"density", "e", "e_wall", "forcing", "dissipation", "kick", "seed"}
+                 .contains(name)) {
+          throw ParameterError("--points", where + ": unknown column '" + name + "' (allowed: density, e, "
+                                           "e_wall, forcing, dissipation, kick, seed)");
+        }
+      }
+      continue;
+    }
+    if (fields.size() != header.size()) {
+      throw ParameterError("--points", where + ": " + std::to_string(fields.size()) + " fields, the header has " +
+                                           std::to_string(header.size()));
+    }
+    SweepRequest row = request;
+    for (std::size_t k = 0; k < header.size(); ++k) {
+      std::string* flag = header[k] == "density"       ? &row.densities
+                          : header[k] == "e"           ? &row.restitutions
+                          : header[k] == "e_wall"      ? &row.wall_restitutions
+                          : header[k] == "forcing"     ? &row.forcings
+                          : header[k] == "dissipation" ? &row.dissipations
+                          : header[k] == "kick"        ? &row.kicks
+                                                       : &row.seeds;
+      *flag = fields[k];
+    }
+    if (row.densities.empty()) throw ParameterError("--points", where + ": no density (give a column or --density)");
+    try {
+      for (HardScene& point : expand(row)) points.push_back(std::move(point));
+    } catch (const ParameterError& why) {
+      throw ParameterError("--points", where + ": " + why.what());
+    }
+  }
+  if (points.empty()) throw ParameterError("--points", "--points: " + path + " holds no points");
+  return points;
+}
+
 std::string describe(const HardScene& p) {
   std::string text = "density=" + csv_number(p.density) + " e=" + csv_number(p.e);
   if (p.wall_restitution() != p.e) text += " e_wall=" + csv_number(p.wall_restitution());
@@ -207,7 +261,7 @@ int main(int argc, char** argv) {
 #endif
   SweepRequest request;
   request.base.side = 40;
-  std::string out, fit_out, shard_text = "0/1";
+  std::string out, fit_out, shard_text = "0/1", points_file;
   std::vector<std::string> fit_only;
   // One rank per core is the usual MPI layout, so each rank then runs one point at a time.
   int jobs = ranks > 1 ? 1 : int(std::max(1u, std::thread::hardware_concurrency()));
@@ -232,6 +286,10 @@ int main(int argc, char** argv) {
   app.add_option("--kick", request.kicks,
                  "kick sizes for driven points, list > 0; default 0.1 (units as granlayer-hard)");
   app.add_option("--seed", request.seeds, "seeds, list of whole numbers")->capture_default_str();
+  app.add_option("--points", points_file,
+                 "CSV of points: a header naming some of density, e, e_wall, forcing, dissipation, "
+                 "kick, seed, and one row per point (or range); other flags apply to every row")
+      ->check(CLI::ExistingFile);
   auto* l_option = app.add_option("--l", side, "box side L in sigma (default 40)")->check(CLI::PositiveNumber);
   app.add_option("--n", n, "number of spheres (instead of --l)")->check(CLI::Range(1L, 100000000L))->excludes(l_option);
   app.add_option("--height", request.base.height, "plate gap H in sigma")->capture_default_str()
@@ -278,7 +336,9 @@ int main(int argc, char** argv) {
       report_fits(fit_curves(curves_of(all)), fit_out, stdout);
       return 0;
     }
-    if (request.densities.empty()) throw ParameterError("--density", "--density is required");
+    if (request.densities.empty() && points_file.empty()) {
+      throw ParameterError("--density", "--density (or --points) is required");
+    }
     if (out.empty() && !dry_run) throw ParameterError("--out", "--out is required");
     if (n) {
       request.base.n = n;
@@ -291,7 +351,11 @@ int main(int argc, char** argv) {
       throw ParameterError("--shard", "--shard splits a sweep between separate runs; under MPI the "
                                       "ranks share the points already: give no --shard");
     }
-    const std::vector<HardScene> points = expand(request);
+    std::vector<HardScene> points =
+        points_file.empty() ? expand(request) : expand_points_file(points_file, request);
+    // A point listed twice (two rows of --points, or a value repeated in a list) runs once.
+    std::set<std::string> keys;
+    std::erase_if(points, [&](const HardScene& p) { return !keys.insert(point_key(p)).second; });
     int failed = 0;
     if (ranks > 1) {
 #ifdef GRANLAYER_SWEEP_MPI
