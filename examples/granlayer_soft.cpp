@@ -62,9 +62,12 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/xy_bins.hpp>
 
+#include "cli_checks.hpp"
 #include "table_file.hpp"
 
 using namespace granlayer;
+using programs::above_zero_up_to;
+using programs::within;
 
 namespace {
 
@@ -450,30 +453,6 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json) 
     std::printf("fields: %s (%td x %td bins)\n", scene.fields->c_str(), r.bins_x, r.bins_y);
   }
 }
-
-// A value in an interval, with a message that names it (CLI11's Range prints its bounds to six
-// decimals, so a lower bound of 1e-9 would read as 0). `open_low`: the lower bound is excluded.
-CLI::Validator within(double lo, double hi, bool open_low = false) {
-  const std::string range = std::string(open_low ? "(" : "[") + detail::format_value(lo) + ", " +
-                            detail::format_value(hi) + "]";
-  return CLI::Validator(
-      [lo, hi, open_low, range](std::string& text) -> std::string {
-        double value = 0;
-        try {
-          value = std::stod(text);
-        } catch (const std::exception&) {
-          return "'" + text + "' is not a number";
-        }
-        if (!((open_low ? value > lo : value >= lo) && value <= hi)) {
-          return "value " + text + " is outside " + range;
-        }
-        return {};
-      },
-      range);
-}
-
-// A value in the half-open interval (0, hi].
-CLI::Validator above_zero_up_to(double hi) { return within(0, hi, /*open_low=*/true); }
 
 // The library names its parameters as its fields are named; the user knows the flags.
 std::string flag_of(const std::string& parameter) {
