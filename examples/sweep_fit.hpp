@@ -195,15 +195,11 @@ inline void report_fits(const std::vector<CurveFit>& fits, const std::string& pa
                  f.fit->degrees_of_freedom);
   }
   if (path.empty()) return;
-  const std::string temporary = path + ".tmp";
-  std::FILE* file = std::fopen(temporary.c_str(), "wb");
-  if (!file) throw ParameterError("fit-out", "cannot write '" + temporary + "'");
-  std::fprintf(file, "%s\n", fit_csv_header().c_str());
+  std::string text = fit_csv_header() + "\n";
   for (const CurveFit& f : fits) {
-    if (f.fit) std::fprintf(file, "%s\n", fit_csv_row(f).c_str());
+    if (f.fit) text += fit_csv_row(f) + "\n";
   }
-  if (std::fclose(file) != 0) throw RuntimeError("cannot write '" + temporary + "'");
-  std::filesystem::rename(temporary, path);  // a reader never sees half a file
+  write_file_whole("fit-out", path, text);  // a reader never sees half a file
 }
 
 }  // namespace granlayer::programs

@@ -14,6 +14,7 @@
 #include <granlayer/core/error.hpp>
 
 #include "hard_scene.hpp"
+#include "table_file.hpp"
 
 namespace granlayer::programs {
 
@@ -46,14 +47,6 @@ inline std::string csv_header() {
     }
   }
   return line;
-}
-
-/// A number as the CSV holds it: ten significant digits, so a value read back and written again
-/// is the same text.
-inline std::string csv_number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", value);
-  return text;
 }
 
 /// The point's defining columns, joined by commas: the key a restart looks for.

@@ -1,6 +1,7 @@
 #pragma once
-// Tables of numbers the runners write (maps, positions): written to FILE.tmp and renamed, so FILE
-// is either complete or untouched, and checked for writability before a long run starts.
+// Files the runners write whole (maps, positions, fitted windows): written to FILE.tmp and
+// renamed, so FILE is either complete or untouched, and checked for writability before a long run
+// starts. Numbers print as the sweep's CSV prints them.
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -29,34 +30,44 @@ inline void check_writable(const std::string& flag, const std::string& path) {
   std::remove(temporary.c_str());
 }
 
-// A table of numbers, written to FILE.tmp and renamed: FILE is complete or untouched.
-// Bins no sphere visited have no temperature or order: "nan", which CSV readers parse.
-inline void write_table(const std::string& flag, const std::string& path, const char* header,
-                 const std::vector<std::vector<double>>& rows) {
+/// A number as the CSV files hold it: ten significant digits, so a value read back and written
+/// again is the same text.
+inline std::string csv_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", value);
+  return text;
+}
+
+/// `text` written to FILE.tmp and renamed: FILE is complete or untouched. Errors name `flag`.
+inline void write_file_whole(const std::string& flag, const std::string& path, const std::string& text) {
   const std::string temporary = path + ".tmp";
   std::FILE* out = std::fopen(temporary.c_str(), "w");
   if (out == nullptr) {
-    throw RuntimeError("--" + flag + ": cannot write " + temporary + ": " +
-                       std::strerror(errno));
+    throw RuntimeError("--" + flag + ": cannot write " + temporary + ": " + std::strerror(errno));
   }
-  bool ok = std::fprintf(out, "%s\n", header) >= 0;
-  for (const std::vector<double>& row : rows) {
-    std::string line;
-    for (const double x : row) {
-      char text[32];
-      std::snprintf(text, sizeof text, "%.10g", x);
-      if (!line.empty()) line += ',';
-      line += std::isnan(x) ? "nan" : text;
-    }
-    if (!ok) break;
-    ok = std::fprintf(out, "%s\n", line.c_str()) > 0;
-  }
+  bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
   ok = std::fclose(out) == 0 && ok;
   if (!ok || std::rename(temporary.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(temporary.c_str());
     throw RuntimeError("--" + flag + ": writing " + path + " failed: " + reason);
   }
+}
+
+// A table of numbers. Bins no sphere visited have no temperature or order: "nan", which CSV
+// readers parse.
+inline void write_table(const std::string& flag, const std::string& path, const char* header,
+                        const std::vector<std::vector<double>>& rows) {
+  std::string text = std::string(header) + "\n";
+  for (const std::vector<double>& row : rows) {
+    std::string line;
+    for (const double x : row) {
+      if (!line.empty()) line += ',';
+      line += std::isnan(x) ? "nan" : csv_number(x);
+    }
+    text += line + "\n";
+  }
+  write_file_whole(flag, path, text);
 }
 
 /// Sphere centres as a CSV table x, y, z.
