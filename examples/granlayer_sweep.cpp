@@ -374,10 +374,7 @@ int main(int argc, char** argv) {
       if (rank != 0) return 0;
 #endif
     } else {
-      std::set<std::string> done;
-      if (!out.empty() && std::filesystem::exists(out) && std::filesystem::file_size(out) > 0) {
-        done = done_keys(read_sweep_file(out, !dry_run, stderr));
-      }
+      const std::set<std::string> done = done_keys(out, !dry_run, stderr);
       std::vector<HardScene> todo;
       std::size_t in_shard = 0;
       for (std::size_t k = std::size_t(shard.index); k < points.size(); k += std::size_t(shard.count)) {

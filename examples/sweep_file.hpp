@@ -100,11 +100,18 @@ class SweepWriter {
   std::mutex mutex_;
 };
 
-/// The keys of the points a file already holds.
+/// The keys of the points a table holds.
 inline std::set<std::string> done_keys(const SweepTable& table) {
   std::set<std::string> keys;
   for (const auto& row : table.rows) keys.insert(row_key(row));
   return keys;
+}
+
+/// The keys of the points the sweep file `path` already holds: none if it is missing or empty.
+/// With `repair`, a last line cut short is removed from the file (see read_sweep_file).
+inline std::set<std::string> done_keys(const std::string& path, bool repair, std::FILE* log) {
+  if (path.empty() || !std::filesystem::exists(path) || std::filesystem::file_size(path) == 0) return {};
+  return done_keys(read_sweep_file(path, repair, log));
 }
 
 }  // namespace granlayer::programs

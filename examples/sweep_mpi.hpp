@@ -65,10 +65,7 @@ inline std::string part_path(const std::string& out, int rank) {
 /// Rank 0: moves the rows of part files left by a job that died into `out` (skipping any
 /// already there), then removes them. Returns the keys now in `out`.
 inline std::set<std::string> fold_parts(const std::string& out, std::FILE* log) {
-  std::set<std::string> done;
-  if (std::filesystem::exists(out) && std::filesystem::file_size(out) > 0) {
-    done = done_keys(read_sweep_file(out, true, log));
-  }
+  std::set<std::string> done = done_keys(out, true, log);
   const std::filesystem::path directory =
       std::filesystem::absolute(out).parent_path();
   const std::string prefix = std::filesystem::path(out).filename().string() + ".part";
