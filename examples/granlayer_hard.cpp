@@ -112,12 +112,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--forcing", scene.forcing, "none, global-kick, local-kick or hot-wall")
       ->capture_default_str()
-      ->check(CLI::IsMember({"none", "global-kick", "local-kick", "hot-wall"}));
+      ->check(CLI::IsMember(programs::forcing_names));
   app.add_option("--dissipation", scene.dissipation,
                  "inelastic (collisions with --e, --e-wall) or global-sink (elastic collisions, "
                  "velocities rescaled after each kick to hold the kinetic energy)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"inelastic", "global-sink"}));
+      ->check(CLI::IsMember(programs::dissipation_names));
   app.add_option("--kick", scene.kick,
                  "kick standard deviation per component, > 0; default 0.1 (inelastic: in units "
                  "sigma = m = kT0 = 1; global-sink: in units of sqrt(2 T0))")

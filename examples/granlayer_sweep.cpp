@@ -86,11 +86,11 @@ std::vector<HardScene> expand(const SweepRequest& request) {
       request.wall_restitutions.empty() ? std::vector<double>{}
                                         : parse_in_range("--e-wall", request.wall_restitutions, 0, 1, true);
   const std::vector<std::string> forcings = parse_word_list(
-      "--forcing", request.forcings, {"none", "global-kick", "local-kick", "hot-wall"});
+      "--forcing", request.forcings, forcing_names);
   const std::vector<std::string> dissipations =
-      parse_word_list("--dissipation", request.dissipations, {"inelastic", "global-sink"});
+      parse_word_list("--dissipation", request.dissipations, dissipation_names);
   const std::vector<double> kicks = request.kicks.empty()
-                                        ? std::vector<double>{0.1}
+                                        ? std::vector<double>{default_kick}
                                         : parse_in_range("--kick", request.kicks, 0, 1e6, true);
   std::vector<std::uint64_t> seeds;
   for (const double seed : parse_in_range("--seed", request.seeds, 0, 9.0e15, false)) {

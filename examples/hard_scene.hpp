@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <granlayer/dissipation/global_sink.hpp>
 #include <granlayer/engine/event_driven.hpp>
@@ -30,6 +31,12 @@
 #include <granlayer/observe/velocity_distribution.hpp>
 
 namespace granlayer::programs {
+
+/// The values the scene's string fields take; the runners check their flags against these.
+inline const std::vector<std::string> forcing_names = {"none", "global-kick", "local-kick", "hot-wall"};
+inline const std::vector<std::string> dissipation_names = {"inelastic", "global-sink"};
+/// The kick's standard deviation when none is given (units: see the file comment).
+inline constexpr double default_kick = 0.1;
 
 struct HardScene {
   std::optional<long> n;
@@ -49,7 +56,7 @@ struct HardScene {
   double tc = -1;  // default: 0 if elastic, 1e-5 otherwise
   std::string forcing = "none";
   std::string dissipation = "inelastic";
-  std::optional<double> kick;  // default 0.1 (see the file comment for its units)
+  std::optional<double> kick;  // default: default_kick
   double kicks_per_collision = 1;
 
   [[nodiscard]] double wall_restitution() const { return e_wall.value_or(e); }
@@ -92,7 +99,7 @@ struct Measured : HardSpherePolicies {
 
 // The kick size in velocity units: --kick for inelastic runs, --kick × √(2T₀) for the sink.
 inline double kick_size(const HardScene& scene) {
-  const double kick = scene.kick.value_or(0.1);
+  const double kick = scene.kick.value_or(default_kick);
   return scene.dissipation == "global-sink" ? kick * std::sqrt(2.0) : kick;
 }
 
@@ -271,7 +278,7 @@ inline HardScene resolve(HardScene scene) {
   scene.collisions = scene_detail::collision_count(scene.collisions, scene.collisions_per_sphere, n);
   scene.e_wall = scene.wall_restitution();
   if (scene.tc < 0) scene.tc = scene.e < 1 || *scene.e_wall < 1 ? 1e-5 : 0.0;
-  if (scene.forcing != "none") scene.kick = scene.kick.value_or(0.1);
+  if (scene.forcing != "none") scene.kick = scene.kick.value_or(default_kick);
   return scene;
 }
 

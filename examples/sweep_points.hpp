@@ -61,7 +61,7 @@ inline std::string point_key(const HardScene& point) {
       csv_number(point.wall_restitution()),
       point.forcing,
       point.dissipation,
-      csv_number(point.forcing == "none" ? 0.0 : point.kick.value_or(0.1)),
+      csv_number(point.forcing == "none" ? 0.0 : point.kick.value_or(default_kick)),
       csv_number(point.kicks_per_collision),
       std::to_string(point.seed),
       point.neighbors,
