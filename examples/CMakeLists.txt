@@ -14,19 +14,22 @@ granlayer_example(granlayer-tutorial-02 02_soft_time_step.cpp --quick)
 # Runners: command-line programs installed with the library. Their options are parsed by CLI11
 # (Debian libcli11-dev), which only the runners need.
 find_package(CLI11 2.1 REQUIRED)
+# Scene files (--scene, --write-scene) are TOML, parsed by toml++ (Debian libtomlplusplus-dev, a
+# compiled library there: its CMake package links libtomlplusplus.so).
+find_package(tomlplusplus 3 REQUIRED)
 add_executable(granlayer-hard granlayer_hard.cpp)
 target_link_libraries(granlayer-hard PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
-  CLI11::CLI11)
+  CLI11::CLI11 tomlplusplus::tomlplusplus)
 install(TARGETS granlayer-hard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(granlayer-soft granlayer_soft.cpp)
 target_link_libraries(granlayer-soft PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
-  CLI11::CLI11)
+  CLI11::CLI11 tomlplusplus::tomlplusplus)
 install(TARGETS granlayer-soft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # granlayer-sweep runs its points on threads of its own (one engine each, no OpenMP).
 find_package(Threads REQUIRED)
 add_executable(granlayer-sweep granlayer_sweep.cpp)
 target_link_libraries(granlayer-sweep PRIVATE granlayer::granlayer granlayer_warnings granlayer_programs
-  CLI11::CLI11 Threads::Threads)
+  CLI11::CLI11 Threads::Threads tomlplusplus::tomlplusplus)
 install(TARGETS granlayer-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # With MPI (Debian libopenmpi-dev) the ranks of one mpirun share a sweep's points.
 option(GRANLAYER_WITH_MPI "build granlayer-sweep with MPI when an MPI library is found" ON)
@@ -94,6 +97,18 @@ endif()
 
 # granlayer-sweep: a restart after a kill, a failing point among good ones, shards; and refusals.
 if(GRANLAYER_BUILD_TESTS)
+  # Checkpoint, SIGINT and resume: the resumed run ends in the uninterrupted run's state, byte
+  # for byte; damaged, foreign and contradictory resumptions are refused.
+  add_test(NAME runner.hard.checkpoint_resume
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard> -DKIND=hard
+      -DOTHER_RUNNER=$<TARGET_FILE:granlayer-soft> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/checkpoint_hard
+      -P ${PROJECT_SOURCE_DIR}/tests/programs/checkpoint_checks.cmake)
+  add_test(NAME runner.soft.checkpoint_resume
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-soft> -DKIND=soft
+      -DOTHER_RUNNER=$<TARGET_FILE:granlayer-hard> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/checkpoint_soft
+      -P ${PROJECT_SOURCE_DIR}/tests/programs/checkpoint_checks.cmake)
+  set_tests_properties(runner.hard.checkpoint_resume runner.soft.checkpoint_resume PROPERTIES
+    LABELS runner)
   add_test(NAME runner.sweep.restart_failure_shards
     COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:granlayer-sweep>
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_checks
@@ -262,4 +277,75 @@ if(GRANLAYER_BUILD_TESTS)
     "(sphere [0-9]+ overlaps the (bottom plate|lid)|spheres [0-9]+ and [0-9]+ overlap) by [0-9.e-]+ diameters at t = [0-9.e-]+, deeper than overlap_limit = 0.001"
     --overlap-limit 0.001)
   set_tests_properties(${soft_tests} PROPERTIES LABELS runner)
+endif()
+
+# Scene files (--scene, --write-scene): the example scenes run; a flag overrides its key (and
+# drops the keys it excludes); values from a file pass the flags' checks; unknown keys, tables and
+# TOML syntax errors are refused with the file (and line) named; a written scene runs the same
+# scene again; the JSON names the library version.
+if(GRANLAYER_BUILD_TESTS)
+  set(scenes ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+  add_test(NAME runner.scene.hard_file COMMAND granlayer-hard --scene ${scenes}/slab_075.toml --json)
+  set_tests_properties(runner.scene.hard_file PROPERTIES PASS_REGULAR_EXPRESSION
+    "^{\"n\": 2100, \"density\": 0.75, [^\n]*\"collisions_target\": 210000, [^\n]*\"version\": \"${PROJECT_VERSION}\", \"scene\": \"l = 40\\\\u000adensity = 0.75\\\\u000a")
+  add_test(NAME runner.scene.hard_override
+    COMMAND granlayer-hard --scene ${scenes}/slab_075.toml --n 300 --density 0.7 --collisions 20000 --json)
+  set_tests_properties(runner.scene.hard_override PROPERTIES PASS_REGULAR_EXPRESSION
+    "^{\"n\": 300, \"density\": 0.7, [^\n]*\"collisions_target\": 20000, [^\n]*\"scene\": \"n = 300\\\\u000adensity = 0.7\\\\u000aheight = 1.75\\\\u000ae = 1\\\\u000aequilibrate = 42000\\\\u000acollisions = 20000\\\\u000a")
+  add_test(NAME runner.scene.soft_file COMMAND granlayer-soft --scene ${scenes}/vibrated_layer.toml --json)
+  set_tests_properties(runner.scene.soft_file PROPERTIES PASS_REGULAR_EXPRESSION
+    "^{\"n\": 150, \"l\": 16, [^\n]*\"seed\": 1,[^\n]*\"power_in\": [0-9][^\n]*\"version\": \"${PROJECT_VERSION}\", \"scene\": \"n = 150\\\\u000al = 16\\\\u000a")
+  # --amplitude excludes --gamma-accel: given on the command line, it drops the file's key.
+  add_test(NAME runner.scene.soft_override
+    COMMAND granlayer-soft --scene ${scenes}/vibrated_layer.toml --amplitude 1e-4 --time 0.02 --settle 0.01 --json)
+  set_tests_properties(runner.scene.soft_override PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"amplitude\": 0.0001, [^\n]*\\\\u000afrequency = 60\\\\u000aamplitude = 1e-04\\\\u000agravity = 9.8\\\\u000a")
+  # A flag's value in a scene file, as a flag: the sweep lists its points (one seed: the command
+  # line's) and stops.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/scenes/sweep_dry_run.toml
+    "density = \"0.70:0.80:0.05\"\nseed = \"1,2\"\ndry-run = true\n")
+  add_test(NAME runner.scene.sweep_flag
+    COMMAND granlayer-sweep --scene ${CMAKE_CURRENT_BINARY_DIR}/scenes/sweep_dry_run.toml --seed 3)
+  set_tests_properties(runner.scene.sweep_flag PROPERTIES PASS_REGULAR_EXPRESSION
+    "3 points[^\n]*\nslab,1960,40,1.75,0.7,1,1,none,inelastic,0,1,3,[^\n]*\n[^\n]*\nslab,2240,[^\n]*\n$")
+  # Each refusal twice, as granlayer-soft's: the message, and a nonzero exit code.
+  function(granlayer_scene_refusal name runner text regex)
+    set(file ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name}.toml)
+    file(WRITE ${file} "${text}")
+    add_test(NAME runner.scene.refuses_${name} COMMAND ${runner} --scene ${file} ${ARGN})
+    add_test(NAME runner.scene.refuses_${name}.exit COMMAND ${runner} --scene ${file} ${ARGN})
+    set_tests_properties(runner.scene.refuses_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+    set_tests_properties(runner.scene.refuses_${name}.exit PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(runner.scene.refuses_${name} runner.scene.refuses_${name}.exit PROPERTIES
+      LABELS runner)
+  endfunction()
+  set(hard_small "n = 300\ndensity = 0.7\ncollisions = 20000\n")
+  granlayer_scene_refusal(wall_restitution_range granlayer-hard "${hard_small}e-wall = 1.5\n"
+    "--e-wall: value 1.5 is outside \\(0, 1\\]")
+  granlayer_scene_refusal(steps_per_contact_range granlayer-soft
+    "n = 150\nl = 16\ntime = 0.02\nsettle = 0.01\nsteps_per_contact = 1\n"
+    "--steps-per-contact: value 1 is outside \\[2, ")
+  granlayer_scene_refusal(unknown_key granlayer-hard "${hard_small}frobnicate = 1\n"
+    "--scene [^\n]*/unknown_key.toml, line 4, column 1: unknown key 'frobnicate'")
+  granlayer_scene_refusal(syntax_error granlayer-soft "n = 150\nl = 16\ntime = = 0.02\n"
+    "--scene [^\n]*/syntax_error.toml, line 3, column [0-9]+: ")
+  granlayer_scene_refusal(table granlayer-hard "${hard_small}[scene]\nseed = 2\n"
+    "--scene [^\n]*/table.toml, line 4, column [0-9]+: \\[scene\\] is a table")
+  granlayer_scene_refusal(key_twice granlayer-hard "${hard_small}e-wall = 0.9\ne_wall = 0.8\n"
+    "--scene [^\n]*/key_twice.toml, line 5, column 1: 'e_wall' sets --e-wall a second time")
+  # Flags chosen so that a scene written without one of them (the seed, a value that excludes
+  # another, the restitution instead of the spring constants) would run differently.
+  add_test(NAME runner.scene.hard_round_trip
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
+      "-DFLAGS=--l;12;--density;0.7;--e;0.95;--e-wall;0.9;--forcing;global-kick;--kick;0.05;--neighbors;cells;--seed;7;--collisions;20000"
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scene_round_trip_hard
+      -P ${PROJECT_SOURCE_DIR}/tests/programs/scene_round_trip.cmake)
+  add_test(NAME runner.scene.soft_round_trip
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-soft>
+      "-DFLAGS=--n;150;--l;16;--time;0.02;--settle;0.01;--amplitude;1e-4;--restitution;0.9;--contact-time;7e-4;--seed;3"
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scene_round_trip_soft
+      -P ${PROJECT_SOURCE_DIR}/tests/programs/scene_round_trip.cmake)
+  set_tests_properties(runner.scene.hard_file runner.scene.hard_override runner.scene.soft_file
+    runner.scene.soft_override runner.scene.sweep_flag runner.scene.hard_round_trip
+    runner.scene.soft_round_trip PROPERTIES LABELS runner)
 endif()

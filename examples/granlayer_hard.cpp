@@ -7,11 +7,18 @@
 // policies; hard_scene.hpp instantiates every combination offered and says what --kick means.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "cli_checks.hpp"
 #include "hard_scene.hpp"
+#include "interrupts.hpp"
+#include "run_control.hpp"
+#include "run_control_options.hpp"
+#include "scene_file.hpp"
 #include "table_file.hpp"
 
 using namespace granlayer;
@@ -21,7 +28,8 @@ using programs::above_zero_up_to;
 
 namespace {
 
-void print(const HardResults& r, const HardScene& scene, bool json) {
+// `record`: the JSON fields naming the library version and the effective scene.
+void print(const HardResults& r, const HardScene& scene, bool json, const std::string& record) {
   const double cps = r.collisions_per_second();
   if (json) {
     std::printf(
@@ -38,7 +46,7 @@ void print(const HardResults& r, const HardScene& scene, bool json) {
         "\"forcing\": \"%s\", \"dissipation\": \"%s\", \"kick\": %.10g, "
         "\"kicks_per_collision\": %.10g, \"power_in\": %.10g, \"power_out\": %.10g, "
         "\"momentum\": [%.10g, %.10g, %.10g], \"velocity_kurtosis_horizontal\": %.6g, "
-        "\"velocity_kurtosis_vertical\": %.6g}\n",
+        "\"velocity_kurtosis_vertical\": %.6g, %s}\n",
         r.n, r.density, scene.geometry.c_str(), scene.height, scene.e,
         scene.e_wall.value_or(scene.e), static_cast<unsigned long long>(scene.seed),
         scene.neighbors.c_str(), scene.skin,
@@ -52,7 +60,7 @@ void print(const HardResults& r, const HardScene& scene, bool json) {
         r.psi8_error, r.samples, scene.sample_every, scene.forcing.c_str(),
         scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
-        r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical);
+        r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical, record.c_str());
     return;
   }
   std::printf("N = %td, rho = %.4f (%s), e = %.3g\n", r.n, r.density, scene.geometry.c_str(), scene.e);
@@ -86,8 +94,7 @@ int main(int argc, char** argv) {
   auto* l_option = app.add_option("--l", scene.side, "box side L (sigma); slab: L x L x H")
                        ->check(CLI::PositiveNumber);
   n_option->excludes(l_option);
-  app.add_option("--density", scene.density, "rho = N sigma^3 / V (slab: V = L^2 H)")
-      ->required()
+  app.add_option("--density", scene.density, "rho = N sigma^3 / V (slab: V = L^2 H); required")
       ->check(CLI::PositiveNumber);
   app.add_option("--height", scene.height, "plate gap H in sigma (slab)")->capture_default_str()
       ->check(CLI::Range(1.0, 10.0));
@@ -138,13 +145,47 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print one JSON object");
   app.add_option("--snapshot", snapshot,
                  "write the sphere centres at the end of the run to this CSV file (x, y, z in sigma)");
+  std::string scene_out;
+  programs::accept_scene_file(app, scene_out, {"--json", "--snapshot", "--checkpoint",
+                                              "--checkpoint-every", "--resume", "--quiet",
+                                              "--progress", "--trajectory", "--every"});
+  programs::RunControl control;
+  programs::RunControlFlags flags;
+  programs::add_run_control_options(
+      app, control, flags,
+      {.counted = "sphere-sphere collisions",
+       .example_count = "5e6",
+       .resume_length = "--collisions then counts the collisions still to measure",
+       .frame_fields = "positions, velocities, |psi8_i|",
+       .every_default = "N"},
+      {"--json", "--snapshot", "--collisions"});
   CLI11_PARSE(app, argc, argv);
 
+  programs::InterruptCatcher interrupts;
   try {
+    programs::finish_run_control(control, flags, "collisions");
+    if (!control.resume.empty() && scene.collisions >= 0) control.further = scene.collisions;
     if (!snapshot.empty()) programs::check_writable("snapshot", snapshot);
-    const HardResults results = programs::run_scene(scene);
+    if (!scene_out.empty()) programs::write_scene_file(app, scene_out);
+    programs::ProgressMeter meter(stderr, programs::progress_mode(flags), "collisions");
+    control.progress = &meter;
+    const HardResults results = programs::run_scene(scene, control);
     if (!snapshot.empty()) programs::write_positions("snapshot", snapshot, results.final_positions);
-    print(results, scene, json);
+    // A resumed run's scene is the checkpoint's, not the command line's.
+    print(results, results.scene, json,
+          control.resume.empty() ? programs::scene_json_fields(app)
+                                 : programs::scene_json_fields(
+                                       programs::scene_detail::scene_toml(results.scene)));
+    if (const int signal_number = results.ending.interrupted_by; signal_number != 0) {
+      std::fprintf(stderr,
+                   "granlayer-hard: stopped by %s after %lld measured collisions; the state is in "
+                   "%s. Continue with: granlayer-hard --resume %s\n",
+                   programs::signal_name(signal_number),
+                   static_cast<long long>(results.production_collisions),
+                   results.ending.checkpoint_written.c_str(),
+                   results.ending.checkpoint_written.c_str());
+      return 128 + signal_number;
+    }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "granlayer-hard: %s\n", error.what());
     return 2;

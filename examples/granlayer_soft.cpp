@@ -52,6 +52,8 @@
 #include <type_traits>
 #include <vector>
 
+#include <granlayer/checkpoint/checkpoint_file.hpp>
+#include <granlayer/checkpoint/state_archive.hpp>
 #include <granlayer/collision/restitution.hpp>
 #include <granlayer/collision/spring_dashpot.hpp>
 #include <granlayer/core/random.hpp>
@@ -68,6 +70,11 @@
 #include <granlayer/observe/xy_bins.hpp>
 
 #include "cli_checks.hpp"
+#include "interrupts.hpp"
+#include "run_control.hpp"
+#include "run_control_options.hpp"
+#include "trajectory_output.hpp"
+#include "scene_file.hpp"
 #include "table_file.hpp"
 
 using namespace granlayer;
@@ -116,7 +123,25 @@ struct Scene {
   std::optional<std::string> fields;
   std::optional<std::string> positions;  // sphere centres at the middle of the averaging window
   bool json = false;
+
+  // Checkpoints start with the scene: a resumed run knows what it runs. Of --fields only
+  // whether the map is kept: where it goes is an output, given again on resume, and equal
+  // states give equal files.
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    bool mapped = fields.has_value();
+    archive(n, l, gap, diameter, frequency, gamma_accel, amplitude, gravity, young, gamma_n,
+            gamma_s, wall_young, wall_gamma_n, wall_gamma_s, restitution, contact_time,
+            steps_per_contact, skin, overlap_limit, time, settle, sample_every, seed, threads,
+            material_density, bin, mapped);
+    if constexpr (Archive::reading) {
+      fields = mapped ? std::optional<std::string>(std::string()) : std::nullopt;
+    }
+  }
 };
+
+// granlayer-soft's checkpoints: this, then the engine's type.
+const std::string soft_checkpoint_kind = "granlayer-soft/";
 
 /// What the command line leads to, before anything runs.
 struct Setup {
@@ -147,6 +172,8 @@ struct Results {
   std::vector<FieldRow> fields;
   Matrix3X<double> middle_positions;  // at the snapshot nearest the window's middle (m)
   double middle_time = 0;             // when (s)
+  Scene scene;                        // what ran (from the checkpoint if resumed)
+  programs::RunEnding ending;
 };
 
 // The contact law the flags describe: (Y, γ_n) directly or from (e, t_c), either one missing
@@ -238,64 +265,200 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-template <class Policies>
-Results run(const Scene& scene, const Setup& setup) {
-  using Probe = typename Policies::probe;
-  constexpr bool mapping = std::is_same_v<Probe, PlateWorkMap<>>;
-  const auto clock_start = std::chrono::steady_clock::now();
-
-  const Index n = Index(scene.n);
-  Random random(scene.seed);
-  RoughSphereStore<> store(n);
-  store.positions() = lattice_placement(setup.slab, n, random);
-  thermal_velocities(store.velocities(), initial_temperature, random);
-  TimeSteppedEngine<Policies> engine(
-      std::move(store), setup.slab, setup.contacts,
-      {.steps_per_contact = scene.steps_per_contact, .skin = scene.skin, .threads = scene.threads,
-       .overlap_limit = scene.overlap_limit},
-      make_plates<typename Policies::plates>(scene, setup),
-      make_gravity<typename Policies::body_force>(scene), make_probe<Probe>(scene, setup));
-
-  engine.run_for(scene.settle);
-  const Index settle_steps = engine.steps();
-  const double settle_overlap = engine.largest_overlap().depth;  // the reset below forgets it
-  engine.reset_energy_accounts();
-
-  Psi8Meter<Slab<>> psi8(setup.slab);
-  std::optional<LayerFields<>> fields;
-  if constexpr (mapping) fields.emplace(engine.probe().bins());
-  // The window's steps split evenly into snapshots about --sample-every apart, the last one at
-  // the end of the window.
-  const Index total = Index(std::ceil(scene.time / engine.dt() - 1e-9));
-  const Index snapshots = std::max<Index>(
-      1, Index(std::llround(std::min(scene.time / scene.sample_every, double(total)))));
-  double sum_th = 0, sum_tv = 0, sum_psi8 = 0, sum_psi8_local = 0, stepping = 0;
+// What the runner accumulates besides the engine's state: kept in checkpoints after it.
+struct Averages {
+  bool averaging = false;    // settling done
+  Index settle_steps = 0;
+  double settle_overlap = 0;  // the deepest contact while settling (the reset forgets it)
+  // The window's steps, split evenly into snapshots: snapshot k ends at step
+  // base_done + (total - base_done)(k - base_k)/(snapshots - base_k) of the window. A resumed
+  // run that extends the window starts a new even split from where it stood.
+  Index total = 0, snapshots = 0, done = 0, k = 0, base_done = 0, base_k = 0;
+  double sum_th = 0, sum_tv = 0, sum_psi8 = 0, sum_psi8_local = 0;
   Index samples = 0;
   Matrix3X<double> middle_positions;
   double middle_time = 0;
-  const auto averaging_start = std::chrono::steady_clock::now();
-  for (Index k = 1, done = 0; k <= snapshots; ++k) {
-    const Index next = total * k / snapshots;
-    const auto chunk_start = std::chrono::steady_clock::now();
-    engine.run(next - done);
-    stepping += seconds_since(chunk_start);
-    done = next;
-    const auto& particles = engine.particles();
-    const Temperature t = granular_temperature(particles.velocities());
-    const Psi8 order = psi8.measure(particles.positions());
-    sum_th += t.horizontal;
-    sum_tv += t.vertical;
-    sum_psi8 += order.global;
-    sum_psi8_local += order.mean_magnitude;
-    if (fields) fields->sample(particles.positions(), particles.velocities(), psi8.per_particle());
-    if (k == (snapshots + 1) / 2) {
-      middle_positions = particles.positions();
-      middle_time = engine.time();
+  std::optional<LayerFields<>> fields;
+  std::optional<programs::TrajectoryProgress> trajectory;  // when the run writes one
+
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(averaging, settle_steps, settle_overlap, total, snapshots, done, k, base_done, base_k,
+            sum_th, sum_tv, sum_psi8, sum_psi8_local, samples, middle_positions, middle_time,
+            fields, trajectory);
+  }
+};
+
+// The snapshots of the averaging window: `steps` more, about --sample-every apart.
+void plan_window(Averages& a, Index steps, double duration, double sample_every) {
+  a.base_done = a.done;
+  a.base_k = a.k;
+  a.total = a.done + steps;
+  a.snapshots =
+      a.k + std::max<Index>(1, Index(std::llround(std::min(duration / sample_every, double(steps)))));
+}
+
+template <class Policies>
+Results run(Scene scene, const Setup& setup, programs::RunControl& control,
+            const CheckpointContents* resumed) {
+  using Probe = typename Policies::probe;
+  using Engine = TimeSteppedEngine<Policies>;
+  constexpr bool mapping = std::is_same_v<Probe, PlateWorkMap<>>;
+  const auto clock_start = std::chrono::steady_clock::now();
+  const std::string kind = soft_checkpoint_kind + state_kind<Engine>();
+
+  const Index n = Index(scene.n);
+  std::optional<Engine> engine;
+  Averages a;
+  Results out;
+  if (resumed != nullptr) {
+    require_checkpoint_kind(*resumed, kind, control.resume);
+    StateReader reader(resumed->state);
+    Scene stored;
+    reader(stored);
+    engine.emplace(Engine::restore(reader));
+    reader(a);
+    reader.expect_end();
+  } else {
+    Random random(scene.seed);
+    RoughSphereStore<> store(n);
+    store.positions() = lattice_placement(setup.slab, n, random);
+    thermal_velocities(store.velocities(), initial_temperature, random);
+    engine.emplace(
+        std::move(store), setup.slab, setup.contacts,
+        TimeStepOptions<>{.steps_per_contact = scene.steps_per_contact, .skin = scene.skin,
+                          .threads = scene.threads, .overlap_limit = scene.overlap_limit},
+        make_plates<typename Policies::plates>(scene, setup),
+        make_gravity<typename Policies::body_force>(scene), make_probe<Probe>(scene, setup));
+  }
+  // Settling and averaging go in chunks of one snapshot interval, whether a checkpoint is
+  // written or not: a run that writes checkpoints ends as one that does not.
+  const Index chunk = std::max<Index>(1, engine->steps_for(scene.sample_every));
+  const Index settle_target = engine->steps_for(scene.settle);
+  if (resumed != nullptr && control.further_time > 0) {
+    if (a.averaging) {
+      plan_window(a, engine->steps_for(control.further_time), control.further_time,
+                  scene.sample_every);
     }
-    ++samples;
+    // The stored scene's --time becomes the whole window's.
+    scene.time = a.averaging ? double(a.total) * engine->dt() : control.further_time;
   }
 
-  Results out;
+  Psi8Meter<Slab<>> psi8(setup.slab);
+  std::optional<programs::TrajectoryOutput> trajectory;
+  if (!control.trajectory.empty()) {
+    trajectory.emplace(control.trajectory, control.every > 0 ? control.every : 1,
+                       io::TrajectoryMetadata{{"program", "granlayer-soft"},
+                                              {"version", version_string()},
+                                              {"seed", std::to_string(scene.seed)}},
+                       a.trajectory);
+  }
+  // A frame: positions, velocities, spins and |psi8_i| of every sphere, and where the bottom
+  // plate is (the lid is a gap above it).
+  auto write_frame = [&]() {
+    const auto& particles = engine->particles();
+    io::TrajectoryFrame frame{.time = engine->time(), .step = engine->steps(),
+                              .positions = particles.positions()};
+    psi8.measure(frame.positions);
+    frame.set_box(setup.slab)
+        .add_vector("velocity", particles.velocities())
+        .add_vector("angular_velocity", particles.angular_velocities())
+        .add_scalar("psi8", programs::magnitudes(psi8.per_particle()))
+        .add_metadata("bottom_plate", engine->plates().offset(engine->time()));
+    trajectory->write(frame, engine->steps());
+  };
+  // Frames fall on the ends of chunks (one snapshot interval): splitting a chunk would change
+  // the run (see the chunks above).
+  auto frame_if_due = [&]() {
+    if (trajectory && trajectory->due(engine->steps())) write_frame();
+  };
+  auto save = [&](const std::string& path) {
+    if (trajectory) a.trajectory = trajectory->progress();
+    StateWriter writer;
+    writer(scene);
+    engine->save(writer);
+    writer(a);
+    write_checkpoint_file(path, {.version = version_string(), .kind = kind,
+                                 .description = control.scene_record, .state = writer.bytes()});
+    out.ending.checkpoint_written = path;
+  };
+  // Between chunks: the progress line, a checkpoint when due, and an interrupt. True: stop.
+  auto serve = [&]() {
+    if (control.progress != nullptr) {
+      if (a.averaging) {
+        control.progress->update("average", double(a.done), double(a.total));
+      } else {
+        control.progress->update("settle", double(engine->steps()), double(settle_target));
+      }
+    }
+    if (const int signal_number = programs::interrupt_signal(); signal_number != 0) {
+      save(control.checkpoint.empty() ? programs::interrupted_checkpoint("granlayer-soft")
+                                      : control.checkpoint);
+      out.ending.interrupted_by = signal_number;
+      return true;
+    }
+    if (!control.checkpoint.empty() && control.schedule.due(engine->steps())) save(control.checkpoint);
+    return false;
+  };
+  control.schedule.start(engine->steps());
+
+  bool stop = false;
+  if (resumed == nullptr) frame_if_due();
+  while (!a.averaging && !stop) {
+    if (const Index left = settle_target - engine->steps(); left > 0) {
+      engine->run(std::min(left, chunk));
+      frame_if_due();
+      stop = serve();
+      continue;
+    }
+    a.averaging = true;
+    a.settle_steps = engine->steps();
+    a.settle_overlap = engine->largest_overlap().depth;
+    engine->reset_energy_accounts();
+    const Index window = Index(std::ceil(scene.time / engine->dt() - 1e-9));
+    plan_window(a, window, scene.time, scene.sample_every);
+    if constexpr (mapping) a.fields.emplace(engine->probe().bins());
+  }
+
+  double stepping = 0;
+  const auto averaging_start = std::chrono::steady_clock::now();
+  while (!stop && a.k < a.snapshots) {
+    const Index next =
+        a.base_done + (a.total - a.base_done) * (a.k + 1 - a.base_k) / (a.snapshots - a.base_k);
+    const auto chunk_start = std::chrono::steady_clock::now();
+    engine->run(next - a.done);
+    stepping += seconds_since(chunk_start);
+    a.done = next;
+    ++a.k;
+    const auto& particles = engine->particles();
+    const Temperature t = granular_temperature(particles.velocities());
+    const Psi8 order = psi8.measure(particles.positions());
+    a.sum_th += t.horizontal;
+    a.sum_tv += t.vertical;
+    a.sum_psi8 += order.global;
+    a.sum_psi8_local += order.mean_magnitude;
+    if (a.fields) a.fields->sample(particles.positions(), particles.velocities(), psi8.per_particle());
+    if (a.k == (a.snapshots + 1) / 2) {
+      a.middle_positions = particles.positions();
+      a.middle_time = engine->time();
+    }
+    ++a.samples;
+    frame_if_due();
+    stop = serve();
+  }
+  if (control.progress != nullptr) control.progress->finish();
+  if (!stop && !control.checkpoint.empty()) save(control.checkpoint);
+  if (trajectory) trajectory->close();
+  const Index settle_steps = a.settle_steps;
+  const double settle_overlap = a.settle_overlap;
+  const Index samples = a.samples;
+  const double sum_th = a.sum_th, sum_tv = a.sum_tv, sum_psi8 = a.sum_psi8,
+               sum_psi8_local = a.sum_psi8_local;
+  Matrix3X<double> middle_positions = a.middle_positions;
+  const double middle_time = a.middle_time;
+  std::optional<LayerFields<>>& fields = a.fields;
+  out.scene = scene;
+
   out.middle_positions = std::move(middle_positions);
   out.middle_time = middle_time;
   out.wall_seconds = seconds_since(averaging_start);
@@ -303,11 +466,11 @@ Results run(const Scene& scene, const Setup& setup) {
   out.wall_seconds_total = seconds_since(clock_start);
   out.n = n;
   out.settle_steps = settle_steps;
-  out.steps = engine.steps() - settle_steps;
-  out.dt = engine.dt();
-  out.sim_time = engine.time();
-  out.threads = engine.threads();
-  out.max_overlap = std::max(settle_overlap, engine.largest_overlap().depth);
+  out.steps = engine->steps() - settle_steps;
+  out.dt = engine->dt();
+  out.sim_time = engine->time();
+  out.threads = engine->threads();
+  out.max_overlap = std::max(settle_overlap, engine->largest_overlap().depth);
   out.samples = samples;
   if (samples > 0) {
     out.temperature_horizontal = sum_th / double(samples);
@@ -315,10 +478,10 @@ Results run(const Scene& scene, const Setup& setup) {
     out.psi8 = sum_psi8 / double(samples);
     out.psi8_local = sum_psi8_local / double(samples);
   }
-  const PlateWorkTotals<>& totals = totals_of(engine.probe());
+  const PlateWorkTotals<>& totals = totals_of(engine->probe());
   const double elapsed = totals.elapsed();
   if (elapsed > 0) {
-    const auto& accounts = engine.energy_accounts();
+    const auto& accounts = engine->energy_accounts();
     const double watts = setup.mass / elapsed;  // (work per unit mass) → W
     out.power_in_bottom = totals.work(0) * watts;
     out.power_in_lid = totals.work(1) * watts;
@@ -330,7 +493,7 @@ Results run(const Scene& scene, const Setup& setup) {
         (accounts.dissipated_plate_normal + accounts.dissipated_plate_tangential) * watts;
   }
   if constexpr (mapping) {
-    const XYBins<>& bins = engine.probe().bins();
+    const XYBins<>& bins = engine->probe().bins();
     out.bins_x = bins.nx();
     out.bins_y = bins.ny();
     out.fields.reserve(std::size_t(bins.count()));
@@ -338,27 +501,34 @@ Results run(const Scene& scene, const Setup& setup) {
       const Vec2<double> c = bins.center(bin);
       out.fields.push_back({c.x(), c.y(), fields->number_density(bin),
                             fields->temperature_horizontal(bin), fields->order(bin),
-                            engine.probe().power_per_area(bin) * setup.mass});
+                            engine->probe().power_per_area(bin) * setup.mass});
     }
   }
   return out;
 }
 
 template <class BodyForce, class Plates>
-Results with_probe(const Scene& scene, const Setup& setup) {
-  if (scene.fields) return run<Layer<BodyForce, Plates, PlateWorkMap<>>>(scene, setup);
-  return run<Layer<BodyForce, Plates, PlateWorkTotals<>>>(scene, setup);
+Results with_probe(const Scene& scene, const Setup& setup, programs::RunControl& control,
+                   const CheckpointContents* resumed) {
+  if (scene.fields) {
+    return run<Layer<BodyForce, Plates, PlateWorkMap<>>>(scene, setup, control, resumed);
+  }
+  return run<Layer<BodyForce, Plates, PlateWorkTotals<>>>(scene, setup, control, resumed);
 }
 
 template <class BodyForce>
-Results with_plates(const Scene& scene, const Setup& setup) {
-  if (setup.amplitude > 0) return with_probe<BodyForce, VibratedPlates<>>(scene, setup);
-  return with_probe<BodyForce, StillPlates<>>(scene, setup);
+Results with_plates(const Scene& scene, const Setup& setup, programs::RunControl& control,
+                    const CheckpointContents* resumed) {
+  if (setup.amplitude > 0) {
+    return with_probe<BodyForce, VibratedPlates<>>(scene, setup, control, resumed);
+  }
+  return with_probe<BodyForce, StillPlates<>>(scene, setup, control, resumed);
 }
 
-Results dispatch(const Scene& scene, const Setup& setup) {
-  if (scene.gravity > 0) return with_plates<Gravity<>>(scene, setup);
-  return with_plates<NoGravity>(scene, setup);
+Results dispatch(const Scene& scene, const Setup& setup, programs::RunControl& control,
+                 const CheckpointContents* resumed) {
+  if (scene.gravity > 0) return with_plates<Gravity<>>(scene, setup, control, resumed);
+  return with_plates<NoGravity>(scene, setup, control, resumed);
 }
 
 void write_fields(const std::string& path, const std::vector<FieldRow>& fields) {
@@ -378,24 +548,10 @@ void write_positions(const std::string& path, const Results& results) {
   programs::write_table("positions", path, "x,y,z,time", rows);
 }
 
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
-void print(const Results& r, const Scene& scene, const Setup& setup, bool json) {
+// `record`: the JSON fields naming the library version and the effective scene.
+void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
+           const std::string& record) {
   const SpringDashpot<>& law = setup.contacts;
   const double e = restitution(law.sphere, ContactPartner::sphere);
   const double e_wall = restitution(law.plate, ContactPartner::plate);
@@ -428,7 +584,7 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json) 
         "\"power_in_bottom\": %.10g, \"power_in_lid\": %.10g, \"power_drive\": %.10g, "
         "\"power_dissipated_pairs\": %.10g, \"power_dissipated_plates\": %.10g, "
         "\"psi8\": %.10g, \"psi8_local\": %.10g, "
-        "\"fields\": %s, \"bin\": %.10g, \"bins\": [%td, %td]}\n",
+        "\"fields\": %s, \"bin\": %.10g, \"bins\": [%td, %td], %s}\n",
         r.n, scene.l, scene.gap, scene.diameter, setup.slab.lx, setup.slab.height, density,
         scene.frequency, setup.amplitude, gamma_accel.c_str(), scene.gravity, law.sphere.young,
         law.sphere.damping, law.shear, law.plate.young, law.plate.damping, law.plate_shear, e,
@@ -440,8 +596,8 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json) 
         r.temperature_vertical, r.power_in, r.power_in / setup.mass, r.power_in_bottom,
         r.power_in_lid, r.power_drive, r.power_dissipated_pairs, r.power_dissipated_plates,
         r.psi8, r.psi8_local,
-        scene.fields ? json_string(*scene.fields).c_str() : "null", scene.bin, r.bins_x,
-        r.bins_y);
+        scene.fields ? programs::scene_detail::quoted(*scene.fields).c_str() : "null", scene.bin, r.bins_x,
+        r.bins_y, record.c_str());
     return;
   }
   std::printf("N = %td spheres, L = %.4g sigma, H = %.4g sigma, sigma = %.6g m (rho = %.4f)\n",
@@ -581,13 +737,54 @@ int main(int argc, char** argv) {
                  "CSV of the sphere centres x, y, z (m) at the snapshot nearest the middle of the "
                  "averaging window, and its time (s)");
   app.add_flag("--json", scene.json, "print one JSON object");
+  std::string scene_out;
+  programs::accept_scene_file(app, scene_out, {"--json", "--fields", "--positions", "--checkpoint",
+                                              "--checkpoint-every", "--resume", "--quiet", "--progress",
+                                              "--trajectory", "--every"});
+  programs::RunControl control;
+  programs::RunControlFlags flags;
+  programs::add_run_control_options(
+      app, control, flags,
+      {.counted = "time steps",
+       .example_count = "1e5",
+       .resume_length = "--time then gives the averaging time still to run",
+       .frame_fields = "positions, velocities, spins, |psi8_i|; SI units; at the ends of "
+                       "snapshot intervals",
+       .every_default = "1 (every snapshot)"},
+      {"--json", "--fields", "--positions", "--time"});
   CLI11_PARSE(app, argc, argv);
 
+  programs::InterruptCatcher interrupts;
   try {
+    programs::finish_run_control(control, flags, "time steps");
+    std::optional<CheckpointContents> resumed;
+    if (!control.resume.empty()) {
+      resumed = read_checkpoint_file(control.resume);
+      if (resumed->kind.rfind(soft_checkpoint_kind, 0) != 0) {
+        throw RuntimeError("checkpoint " + control.resume + " was not written by granlayer-soft");
+      }
+      Scene stored;
+      StateReader(resumed->state)(stored);
+      if (scene.fields.has_value() != stored.fields.has_value()) {
+        throw ParameterError("fields", stored.fields ? "--fields: the stored run keeps an energy "
+                                                       "map; give --fields FILE for it"
+                                                     : "--fields: the stored run keeps no energy "
+                                                       "map; resume it without --fields");
+      }
+      if (app.get_option("--time")->count() > 0) control.further_time = scene.time;
+      stored.fields = scene.fields;
+      stored.positions = scene.positions;
+      stored.json = scene.json;
+      scene = stored;
+    }
     const Setup setup = setup_of(scene);
     if (scene.fields) programs::check_writable("fields", *scene.fields);
     if (scene.positions) programs::check_writable("positions", *scene.positions);
-    const Results results = dispatch(scene, setup);
+    if (!scene_out.empty()) programs::write_scene_file(app, scene_out);
+    programs::ProgressMeter meter(stderr, programs::progress_mode(flags), "steps");
+    control.progress = &meter;
+    control.scene_record = resumed ? resumed->description : programs::effective_scene(app);
+    const Results results = dispatch(scene, setup, control, resumed ? &*resumed : nullptr);
     if (results.threads < scene.threads) {
       std::fprintf(stderr, "granlayer-soft: built without OpenMP: running on %d thread(s), not "
                            "%d\n", results.threads, scene.threads);
@@ -602,7 +799,20 @@ int main(int argc, char** argv) {
     }
     if (scene.fields) write_fields(*scene.fields, results.fields);
     if (scene.positions) write_positions(*scene.positions, results);
-    print(results, scene, setup, scene.json);
+    // A resumed run's scene is the checkpoint's (the scene it started with), not the command
+    // line's.
+    print(results, results.scene, setup, scene.json,
+          resumed ? programs::scene_json_fields(resumed->description)
+                  : programs::scene_json_fields(app));
+    if (const int signal_number = results.ending.interrupted_by; signal_number != 0) {
+      std::fprintf(stderr,
+                   "granlayer-soft: stopped by %s at t = %.6g s; the state is in %s. Continue "
+                   "with: granlayer-soft --resume %s\n",
+                   programs::signal_name(signal_number), results.sim_time,
+                   results.ending.checkpoint_written.c_str(),
+                   results.ending.checkpoint_written.c_str());
+      return 128 + signal_number;
+    }
   } catch (const ParameterError& error) {
     const std::string flag = flag_of(error.parameter());
     if (flag.empty()) {

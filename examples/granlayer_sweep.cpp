@@ -32,6 +32,7 @@
 
 #include "cli_checks.hpp"
 #include "hard_scene.hpp"
+#include "scene_file.hpp"
 #include "sweep_file.hpp"
 #include "sweep_fit.hpp"
 #include "sweep_points.hpp"
@@ -320,9 +321,13 @@ int main(int argc, char** argv) {
   app.add_flag("--no-fit", no_fit, "do not fit after the sweep");
   app.add_option("--fit-only", fit_only, "fit these sweep files (read together) and run nothing")
       ->check(CLI::ExistingFile);
+  // --out is kept in the scene: read back, the scene resumes the same sweep file.
+  std::string scene_out;
+  accept_scene_file(app, scene_out, {"--dry-run"});
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (!scene_out.empty() && rank == 0) write_scene_file(app, scene_out);
     if (!fit_only.empty()) {
       if (!out.empty() || !request.densities.empty()) {
         throw ParameterError("--fit-only", "--fit-only runs nothing: give no --out or --density with it");

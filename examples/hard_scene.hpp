@@ -10,7 +10,11 @@
 // sink (the paper's 0.1, the default). Ψ8 and the pressures are sampled at fixed time intervals
 // (`sample_every` × N sphere–sphere collisions apart, N by default, converted to time with the
 // collision rate of the equilibration); their error bars come from block averaging.
+#include <algorithm>
 #include <chrono>
+#include <complex>
+#include <limits>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -18,6 +22,9 @@
 #include <type_traits>
 #include <vector>
 
+#include <granlayer/checkpoint/checkpoint_file.hpp>
+#include <granlayer/checkpoint/state_archive.hpp>
+#include <granlayer/core/version.hpp>
 #include <granlayer/dissipation/global_sink.hpp>
 #include <granlayer/engine/event_driven.hpp>
 #include <granlayer/forcing/hot_wall.hpp>
@@ -30,6 +37,10 @@
 #include <granlayer/observe/psi8.hpp>
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/velocity_distribution.hpp>
+
+#include "interrupts.hpp"
+#include "run_control.hpp"
+#include "trajectory_output.hpp"
 
 namespace granlayer::programs {
 
@@ -62,6 +73,14 @@ struct HardScene {
   double sample_every = 1;  // collisions per sphere (× N) between samples of Ψ8 and the pressures
 
   [[nodiscard]] double wall_restitution() const { return e_wall.value_or(e); }
+
+  /// Checkpoints start with the scene: a resumed run knows what it runs.
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(n, side, density, height, e, e_wall, equilibrate, collisions, equilibrate_per_sphere,
+            collisions_per_sphere, seed, geometry, neighbors, skin, tc, forcing, dissipation, kick,
+            kicks_per_collision, sample_every);
+  }
 };
 
 struct HardResults {
@@ -86,13 +105,62 @@ struct HardResults {
   double kurtosis_horizontal = 0, kurtosis_vertical = 0;  // sample means (Maxwellian: 3)
   Matrix3X<double> final_positions;  // the sphere centres at the end of the run
   double side = 0, height = 0;       // the box: L and H (slab) or L and L (periodic)
+  std::int64_t process_collisions = 0;  // measured by this process (a resumed run: since then)
+  HardScene scene;                      // what ran (resolved; from the checkpoint if resumed)
+  RunEnding ending;
 
+  /// Measured collisions per wall-clock second of this process.
   [[nodiscard]] double collisions_per_second() const {
-    return wall_seconds > 0 ? double(production_collisions) / wall_seconds : 0;
+    return wall_seconds > 0 ? double(process_collisions) / wall_seconds : 0;
   }
 };
 
 namespace scene_detail {
+
+// granlayer-hard's checkpoints: this, then the engine's type.
+inline const std::string checkpoint_kind_prefix = "granlayer-hard/";
+
+// The resolved scene as (flag name, value, is text) entries, every number exact: the
+// checkpoint's description is them as a TOML scene file, a trajectory's metadata them one by one.
+struct SceneEntry {
+  std::string key, value;
+  bool text;
+};
+inline std::vector<SceneEntry> scene_entries(const HardScene& s) {
+  auto number = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", x);
+    return std::string(text);
+  };
+  std::vector<SceneEntry> entries = {
+      {"n", std::to_string(s.n.value_or(0)), false},
+      {"density", number(s.density), false},
+      {"height", number(s.height), false},
+      {"geometry", s.geometry, true},
+      {"e", number(s.e), false},
+      {"e-wall", number(s.wall_restitution()), false},
+      {"tc", number(s.tc), false},
+      {"forcing", s.forcing, true},
+      {"dissipation", s.dissipation, true},
+      {"kicks-per-collision", number(s.kicks_per_collision), false},
+      {"neighbors", s.neighbors, true},
+      {"skin", number(s.skin), false},
+      {"seed", std::to_string(s.seed), false},
+      {"equilibrate", std::to_string(s.equilibrate), false},
+      {"collisions", std::to_string(s.collisions), false},
+      {"sample-every", number(s.sample_every), false}};
+  if (s.kick) entries.push_back({"kick", number(*s.kick), false});
+  return entries;
+}
+
+// The scene as a TOML scene file that --scene reads back to the same run.
+inline std::string scene_toml(const HardScene& s) {
+  std::string toml;
+  for (const SceneEntry& entry : scene_entries(s)) {
+    toml += entry.key + " = " + (entry.text ? "\"" + entry.value + "\"" : entry.value) + "\n";
+  }
+  return toml;
+}
 
 template <class Neighbors, class Forcing, class Dissipation>
 struct Measured : HardSpherePolicies {
@@ -123,115 +191,238 @@ inline long collision_count(long given, double per_sphere, Index n) {
   return given >= 0 ? given : std::lround(per_sphere * double(n));
 }
 
-template <class Policies, class G>
-HardResults run(const G& geometry, Index n, const HardScene& scene) {
-  using Forcing = typename Policies::forcing;
-  Random random(scene.seed);
-  const Matrix3X<double> r = lattice_placement(geometry, n, random);
-  Matrix3X<double> v(3, n);
-  thermal_velocities(v, 1.0, random);
-  // The scene is resolved (see resolve()): counts, e_wall and tc are explicit.
-  EventDrivenEngine<G, Policies> engine(
-      geometry, r, v, {.restitution = scene.e, .wall_restitution = scene.wall_restitution()},
-      {.tc_duration = scene.tc, .skin = scene.skin}, make_forcing<Forcing>(scene), {}, scene.seed);
+// What the runner accumulates besides the engine's state: kept in checkpoints after it.
+struct Measurement {
+  bool measuring = false;      // equilibration done
+  double sample_interval = 0;  // time between samples
+  double e0 = 0;               // kinetic energy when the measurement started
+  std::int64_t c0 = 0;         // sphere-sphere collisions before it
+  double start_time = 0;       // simulated time it started
+  BlockAverage psi8, lateral, normal, normal_plate, kurtosis_h, kurtosis_v;
+  double injected = 0, dissipated = 0;
+  std::optional<TrajectoryProgress> trajectory;  // when the run writes one
 
-  const long equilibrate = scene.equilibrate;
-  const long production = scene.collisions;
-  const double t_start = engine.time();
-  engine.run_collisions(equilibrate);
-  const double rate = engine.counts().collisions > 0
-                          ? double(engine.counts().collisions) / (engine.time() - t_start)
-                          : 1.0;
-  const double sample_interval = scene.sample_every * double(n) / rate;
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(measuring, sample_interval, e0, c0, start_time, psi8, lateral, normal, normal_plate,
+            kurtosis_h, kurtosis_v, injected, dissipated, trajectory);
+  }
+};
+
+template <class Policies, class G>
+HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control,
+                const CheckpointContents* resumed) {
+  using Forcing = typename Policies::forcing;
+  using Engine = EventDrivenEngine<G, Policies>;
+  const std::string kind = checkpoint_kind_prefix + state_kind<Engine>();
+  std::optional<Engine> engine;
+  Measurement m;
+  if (resumed != nullptr) {
+    require_checkpoint_kind(*resumed, kind, control.resume);
+    StateReader reader(resumed->state);
+    HardScene stored;
+    reader(stored);
+    engine.emplace(Engine::restore(reader));
+    reader(m);
+    reader.expect_end();
+    // --collisions on resume counts the collisions still to measure.
+    if (control.further >= 0) {
+      scene.collisions = long(control.further) +
+                         long(m.measuring ? engine->counts().collisions - m.c0 : 0);
+    }
+  } else {
+    Random random(scene.seed);
+    const Matrix3X<double> r = lattice_placement(geometry, n, random);
+    Matrix3X<double> v(3, n);
+    thermal_velocities(v, 1.0, random);
+    // The scene is resolved (see resolve()): counts, e_wall and tc are explicit.
+    engine.emplace(geometry, r, v,
+                   HardSphereCollision<>{.restitution = scene.e,
+                                         .wall_restitution = scene.wall_restitution()},
+                   EventDrivenOptions{.tc_duration = scene.tc, .skin = scene.skin},
+                   make_forcing<Forcing>(scene), typename Policies::dissipation{}, scene.seed);
+  }
 
   HardResults out;
-  out.n = n;
-  out.density = density_of(geometry, n);
-  const double e0 = engine.kinetic_energy();
-  const std::int64_t c0 = engine.counts().collisions;
+  const std::int64_t production = scene.collisions;
   Psi8Meter<G> psi8(geometry);
-  BlockAverage psi8_samples, lateral_samples, normal_samples, normal_plate_samples;
-  BlockAverage kurtosis_h, kurtosis_v;
-  double injected = 0, dissipated = 0;
-  const double production_start = engine.time();
+  std::optional<TrajectoryOutput> trajectory;
+  if (!control.trajectory.empty()) {
+    io::TrajectoryMetadata metadata{{"program", "granlayer-hard"}, {"version", version_string()}};
+    for (const SceneEntry& entry : scene_entries(scene)) {
+      std::string key = entry.key;
+      std::replace(key.begin(), key.end(), '-', '_');  // metadata keys are identifiers
+      metadata.emplace_back(key, entry.value);
+    }
+    trajectory.emplace(control.trajectory, control.every > 0 ? control.every : std::int64_t(n),
+                       std::move(metadata), m.trajectory);
+  }
+  // A frame: positions, velocities and |psi8_i| of every sphere, now.
+  auto write_frame = [&]() {
+    const std::int64_t collisions = engine->counts().collisions;
+    io::TrajectoryFrame frame{.time = engine->time(), .step = collisions,
+                              .positions = engine->positions()};
+    psi8.measure(frame.positions);
+    frame.set_box(geometry)
+        .add_vector("velocity", engine->velocities())
+        .add_scalar("psi8", magnitudes(psi8.per_particle()));
+    trajectory->write(frame, collisions);
+  };
+  auto save = [&](const std::string& path) {
+    if (trajectory) m.trajectory = trajectory->progress();
+    StateWriter writer;
+    writer(scene);
+    engine->save(writer);
+    writer(m);
+    write_checkpoint_file(path, {.version = version_string(), .kind = kind,
+                                 .description = scene_toml(scene), .state = writer.bytes()});
+    out.ending.checkpoint_written = path;
+  };
+  // Between chunks: the progress line, a checkpoint when due, and an interrupt. True: stop.
+  auto serve = [&]() {
+    const std::int64_t collisions = engine->counts().collisions;
+    if (control.progress != nullptr) {
+      if (m.measuring) {
+        control.progress->update("measure", double(collisions - m.c0), double(production));
+      } else {
+        control.progress->update("equilibrate", double(collisions), double(scene.equilibrate));
+      }
+    }
+    if (const int signal_number = interrupt_signal(); signal_number != 0) {
+      save(control.checkpoint.empty() ? interrupted_checkpoint("granlayer-hard") : control.checkpoint);
+      out.ending.interrupted_by = signal_number;
+      return true;
+    }
+    if (!control.checkpoint.empty() && control.schedule.due(collisions)) save(control.checkpoint);
+    return false;
+  };
+  control.schedule.start(engine->counts().collisions);
+
+  // Equilibration in chunks of N collisions, so that interrupts and checkpoints are served.
+  bool stop = false;
+  while (!m.measuring) {
+    if (const std::int64_t left = scene.equilibrate - engine->counts().collisions; left > 0) {
+      const std::int64_t before = engine->counts().events();
+      std::int64_t chunk = std::min<std::int64_t>(left, std::max<Index>(n, 1));
+      if (trajectory) {
+        if (trajectory->due(engine->counts().collisions)) write_frame();
+        chunk = std::min(chunk, trajectory->next_frame() - engine->counts().collisions);
+      }
+      engine->run_collisions(chunk);
+      const bool moved = engine->counts().events() != before;
+      stop = serve();
+      if (stop) break;
+      if (moved) continue;  // else nothing moves any more: measure what there is
+    }
+    const std::int64_t done = engine->counts().collisions;
+    const double rate = done > 0 ? double(done) / engine->time() : 1.0;
+    m.measuring = true;
+    m.sample_interval = scene.sample_every * double(n) / rate;
+    m.e0 = engine->kinetic_energy();
+    m.c0 = done;
+    m.start_time = engine->time();
+  }
+
+  const std::int64_t process_c0 = engine->counts().collisions;
   const auto clock_start = std::chrono::steady_clock::now();
-  while (engine.counts().collisions - c0 < production) {
-    engine.start_measurement();
-    const std::int64_t before = engine.counts().events();
-    engine.run_until(engine.time() + sample_interval);
-    if (engine.counts().events() == before) break;  // nothing moves any more
-    const PressureReading p = engine.observer().reading(engine.time(), geometry.lengths(),
-                                                        geometry.diameter, PlateGeometry<G>);
-    const Matrix3X<double> velocities = engine.velocities();
+  while (!stop && engine->counts().collisions - m.c0 < production) {
+    engine->start_measurement();
+    const std::int64_t before = engine->counts().events();
+    const double sample_time = engine->time() + m.sample_interval;
+    // Frames at exact collision counts: stopping at one and going on changes nothing.
+    while (true) {
+      if (trajectory && trajectory->due(engine->counts().collisions)) write_frame();
+      engine->run_until(sample_time, trajectory ? trajectory->next_frame()
+                                                : std::numeric_limits<std::int64_t>::max());
+      if (!trajectory || !trajectory->due(engine->counts().collisions)) break;
+    }
+    if (engine->counts().events() == before) break;  // nothing moves any more
+    const PressureReading p = engine->observer().reading(engine->time(), geometry.lengths(),
+                                                         geometry.diameter, PlateGeometry<G>);
+    const Matrix3X<double> velocities = engine->velocities();
     const double t = granular_temperature(velocities).total;
     const VelocityKurtosis kurtosis = velocity_kurtosis(velocities);
-    kurtosis_h.add(kurtosis.horizontal);
-    kurtosis_v.add(kurtosis.vertical);
-    lateral_samples.add(p.lateral / t);
+    m.kurtosis_h.add(kurtosis.horizontal);
+    m.kurtosis_v.add(kurtosis.vertical);
+    m.lateral.add(p.lateral / t);
     if constexpr (PlateGeometry<G>) {
-      normal_samples.add(p.normal_from_virial / t);
-      normal_plate_samples.add(p.normal_from_plates / t);
+      m.normal.add(p.normal_from_virial / t);
+      m.normal_plate.add(p.normal_from_plates / t);
     } else {
-      normal_samples.add(p.tensor.z() / t);
-      normal_plate_samples.add(p.tensor.z() / t);
+      m.normal.add(p.tensor.z() / t);
+      m.normal_plate.add(p.tensor.z() / t);
     }
-    psi8_samples.add(psi8.measure(engine.positions()).global);
-    injected += engine.energy_accounts().injected;
-    dissipated += engine.energy_accounts().dissipated;
+    m.psi8.add(psi8.measure(engine->positions()).global);
+    m.injected += engine->energy_accounts().injected;
+    m.dissipated += engine->energy_accounts().dissipated;
+    stop = serve();
   }
-  const double span = engine.time() - production_start;
-  if (span > 0) {
-    out.power_in = injected / span;
-    out.power_out = dissipated / span;
-  }
-  out.momentum = engine.momentum();
-  out.kurtosis_horizontal = kurtosis_h.mean();
-  out.kurtosis_vertical = kurtosis_v.mean();
-  out.kick = std::is_same_v<Forcing, NoForcing> ? 0.0 : kick_size(scene);
   out.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-  out.equilibration_collisions = c0;
+  if (control.progress != nullptr) control.progress->finish();
+  if (trajectory && !stop && trajectory->due(engine->counts().collisions)) write_frame();
+  if (!stop && !control.checkpoint.empty()) save(control.checkpoint);
+  if (trajectory) trajectory->close();
+
+  out.n = n;
+  out.density = density_of(geometry, n);
+  const double span = engine->time() - m.start_time;
+  if (m.measuring && span > 0) {
+    out.power_in = m.injected / span;
+    out.power_out = m.dissipated / span;
+  }
+  out.momentum = engine->momentum();
+  out.kurtosis_horizontal = m.kurtosis_h.mean();
+  out.kurtosis_vertical = m.kurtosis_v.mean();
+  out.kick = std::is_same_v<Forcing, NoForcing> ? 0.0 : kick_size(scene);
+  out.equilibration_collisions = m.measuring ? m.c0 : engine->counts().collisions;
   out.collisions_target = production;
-  out.production_collisions = engine.counts().collisions - c0;
-  out.counts = engine.counts();
-  out.sim_time = engine.time();
-  out.energy_drift = engine.kinetic_energy() / e0 - 1;
-  out.max_overlap = engine.max_overlap();
-  out.temperature = granular_temperature(engine.velocities());
-  out.pressure_lateral = lateral_samples.mean();
-  out.pressure_lateral_error = lateral_samples.standard_error();
-  out.pressure_normal = normal_plate_samples.mean();
-  out.pressure_normal_virial = normal_samples.mean();
-  out.psi8 = psi8_samples.mean();
-  out.psi8_error = psi8_samples.standard_error();
-  out.samples = Index(psi8_samples.count());
-  out.final_positions = engine.positions();
+  out.production_collisions = m.measuring ? engine->counts().collisions - m.c0 : 0;
+  out.process_collisions = engine->counts().collisions - process_c0;
+  out.counts = engine->counts();
+  out.sim_time = engine->time();
+  out.energy_drift = m.measuring ? engine->kinetic_energy() / m.e0 - 1 : 0;
+  out.max_overlap = engine->max_overlap();
+  out.temperature = granular_temperature(engine->velocities());
+  out.pressure_lateral = m.lateral.mean();
+  out.pressure_lateral_error = m.lateral.standard_error();
+  out.pressure_normal = m.normal_plate.mean();
+  out.pressure_normal_virial = m.normal.mean();
+  out.psi8 = m.psi8.mean();
+  out.psi8_error = m.psi8.standard_error();
+  out.samples = Index(m.psi8.count());
+  out.final_positions = engine->positions();
   out.side = geometry.lengths().x();
   out.height = geometry.lengths().z();
+  out.scene = scene;
   return out;
 }
 
 template <class Neighbors, class Dissipation, class G>
-HardResults dispatch_forcing(const G& geometry, Index n, const HardScene& scene) {
-  if (scene.forcing == "global-kick") return run<Measured<Neighbors, GlobalKick, Dissipation>>(geometry, n, scene);
-  if (scene.forcing == "local-kick") return run<Measured<Neighbors, LocalKick, Dissipation>>(geometry, n, scene);
+HardResults dispatch_forcing(const G& geometry, Index n, const HardScene& scene, RunControl& control,
+                             const CheckpointContents* resumed) {
+  if (scene.forcing == "global-kick") return run<Measured<Neighbors, GlobalKick, Dissipation>>(geometry, n, scene, control, resumed);
+  if (scene.forcing == "local-kick") return run<Measured<Neighbors, LocalKick, Dissipation>>(geometry, n, scene, control, resumed);
   if constexpr (PlateGeometry<G>) {
-    if (scene.forcing == "hot-wall") return run<Measured<Neighbors, HotWall, Dissipation>>(geometry, n, scene);
+    if (scene.forcing == "hot-wall") return run<Measured<Neighbors, HotWall, Dissipation>>(geometry, n, scene, control, resumed);
   }
   throw ParameterError("forcing", "unsupported --forcing " + scene.forcing);
 }
 
 template <class Neighbors, class G>
-HardResults dispatch_neighbors(const G& geometry, Index n, const HardScene& scene) {
-  if (scene.forcing == "none") return run<Measured<Neighbors, NoForcing, InelasticCollisions>>(geometry, n, scene);
-  if (scene.dissipation == "global-sink") return dispatch_forcing<Neighbors, GlobalSink>(geometry, n, scene);
-  return dispatch_forcing<Neighbors, InelasticCollisions>(geometry, n, scene);
+HardResults dispatch_neighbors(const G& geometry, Index n, const HardScene& scene, RunControl& control,
+                               const CheckpointContents* resumed) {
+  if (scene.forcing == "none") return run<Measured<Neighbors, NoForcing, InelasticCollisions>>(geometry, n, scene, control, resumed);
+  if (scene.dissipation == "global-sink") return dispatch_forcing<Neighbors, GlobalSink>(geometry, n, scene, control, resumed);
+  return dispatch_forcing<Neighbors, InelasticCollisions>(geometry, n, scene, control, resumed);
 }
 
 template <class G>
-HardResults dispatch(const G& geometry, Index n, const HardScene& scene) {
-  return scene.neighbors == "list" ? dispatch_neighbors<ShellLists>(geometry, n, scene)
-                                   : dispatch_neighbors<CellCrossing>(geometry, n, scene);
+HardResults dispatch(const G& geometry, Index n, const HardScene& scene, RunControl& control,
+                     const CheckpointContents* resumed) {
+  return scene.neighbors == "list"
+             ? dispatch_neighbors<ShellLists>(geometry, n, scene, control, resumed)
+             : dispatch_neighbors<CellCrossing>(geometry, n, scene, control, resumed);
 }
 
 }  // namespace scene_detail
@@ -240,6 +431,9 @@ HardResults dispatch(const G& geometry, Index n, const HardScene& scene) {
 inline void check_combination(const HardScene& scene) {
   const double e_wall = scene.wall_restitution();
   if (!scene.n && !scene.side) throw ParameterError("n", "give --n or --l");
+  if (!(scene.density > 0)) {
+    throw ParameterError("density", "give --density, rho = N sigma^3 / V > 0");
+  }
   if (scene.dissipation == "global-sink") {
     if (scene.forcing == "none") {
       throw ParameterError("dissipation", "--dissipation global-sink needs a --forcing (it "
@@ -291,15 +485,36 @@ inline HardScene resolve(HardScene scene) {
 }
 
 /// Builds the scene's geometry (a square slab or a cubic box, from N or L and the density),
-/// places and melts the spheres, and measures.
-inline HardResults run_scene(const HardScene& given) {
-  const HardScene scene = resolve(given);
+/// places and melts the spheres, and measures. With `control.resume`, the scene and the state
+/// come from that checkpoint instead (`given` is not used).
+inline HardResults run_scene(const HardScene& given, RunControl& control) {
+  std::optional<CheckpointContents> resumed;
+  HardScene scene;
+  if (!control.resume.empty()) {
+    resumed = read_checkpoint_file(control.resume);
+    if (resumed->kind.rfind(scene_detail::checkpoint_kind_prefix, 0) != 0) {
+      throw RuntimeError("checkpoint " + control.resume + " was not written by granlayer-hard");
+    }
+    StateReader reader(resumed->state);
+    reader(scene);
+  } else {
+    scene = resolve(given);
+  }
   const double side = *scene.side;
   const Index n = Index(*scene.n);
+  const CheckpointContents* from = resumed ? &*resumed : nullptr;
   if (scene.geometry == "slab") {
-    return scene_detail::dispatch(Slab<>{.lx = side, .ly = side, .height = scene.height}, n, scene);
+    return scene_detail::dispatch(Slab<>{.lx = side, .ly = side, .height = scene.height}, n, scene,
+                                  control, from);
   }
-  return scene_detail::dispatch(PeriodicBox<>{.lx = side, .ly = side, .lz = side}, n, scene);
+  return scene_detail::dispatch(PeriodicBox<>{.lx = side, .ly = side, .lz = side}, n, scene,
+                                control, from);
+}
+
+/// One run to its end, with no checkpoint, progress line or resumption.
+inline HardResults run_scene(const HardScene& given) {
+  RunControl control;
+  return run_scene(given, control);
 }
 
 }  // namespace granlayer::programs

@@ -58,3 +58,14 @@ add_test(NAME package.add_subdirectory
     -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
     -P "${PROJECT_SOURCE_DIR}/test_package/run.cmake")
 set_tests_properties(package.find_package package.add_subdirectory PROPERTIES LABELS package)
+
+# ASE itself reads the trajectories the writers produce: Debian's python3-ase, so the system
+# interpreter (/usr/bin/python3), not whichever python3 comes first on PATH. Skipped when ASE is
+# not installed (the script exits 77).
+add_executable(granlayer_trajectory_sample programs/write_trajectory_sample.cpp)
+target_link_libraries(granlayer_trajectory_sample PRIVATE granlayer::granlayer granlayer_warnings
+  granlayer_programs)
+add_test(NAME trajectory.ase_reads_files
+  COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/programs/read_trajectory_ase.py"
+    $<TARGET_FILE:granlayer_trajectory_sample> "${CMAKE_CURRENT_BINARY_DIR}/trajectory_ase")
+set_tests_properties(trajectory.ase_reads_files PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

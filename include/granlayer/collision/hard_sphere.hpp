@@ -15,6 +15,11 @@ struct HardSphereCollision {
 
   S restitution = S(1);       ///< e between spheres, (0, 1]; 1 is elastic.
   S wall_restitution = S(1);  ///< e_wall between a sphere and a plate, (0, 1].
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(restitution, wall_restitution);
+  }
 
   /// Throws ParameterError naming the restitution out of (0, 1].
   void validate() const {

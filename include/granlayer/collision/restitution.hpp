@@ -31,6 +31,11 @@ template <class S = double>
 struct NormalContact {
   S young = S(0);    ///< Y (1/time²): restoring force per unit mass and unit overlap, > 0.
   S damping = S(0);  ///< γ_n (1/time): damping force per unit mass and unit normal speed, >= 0.
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(young, damping);
+  }
 };
 
 namespace detail {

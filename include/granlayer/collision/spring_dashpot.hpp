@@ -45,6 +45,11 @@ struct SpringDashpot {
   S shear = S(0);           ///< γ_s between two spheres (1/time), >= 0.
   NormalContact<S> plate;   ///< Between a sphere and a plate: Y_w, γ_nw.
   S plate_shear = S(0);     ///< γ_sw between a sphere and a plate (1/time), >= 0.
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(sphere, shear, plate, plate_shear);
+  }
 
   /// The reference paper's contacts, in SI units: Y = Y_w = 1e7 s⁻², every γ = 200 s⁻¹.
   static constexpr SpringDashpot paper() {
@@ -92,6 +97,11 @@ struct SmoothSpringDashpot {
 
   NormalContact<S> sphere;  ///< Between two spheres: Y (1/time²), γ_n (1/time).
   NormalContact<S> plate;   ///< Between a sphere and a plate: Y_w, γ_nw.
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(sphere, plate);
+  }
 
   void validate() const {
     detail::validate_normal(sphere, ContactPartner::sphere, "young", "gamma_n");

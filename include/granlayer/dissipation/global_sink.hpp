@@ -23,6 +23,11 @@ struct GlobalSink {
 
   /// Kinetic energy Σ m v²/2 to hold; ≤ 0 (the default) takes the energy the run starts with.
   double target_energy = 0;
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(target_energy);
+  }
 
   template <class Context>
   void begin(Context& ctx) {

@@ -198,6 +198,10 @@ class CalendarQueue {
     std::int32_t next = end_of_list;      // in a bucket: the next particle; in the overflow: slot
     std::int32_t previous = end_of_list;  // in a bucket: the previous particle
     std::int32_t where = unscheduled;
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(time, next, previous, where);
+    }
   };
 
   // The overflow is an array, not a list: a rebuild then reads it front to back, and the
@@ -205,6 +209,10 @@ class CalendarQueue {
   struct OverflowEntry {
     double time;
     std::int32_t particle;
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(time, particle);
+    }
   };
 
   Node& node(std::int32_t id) noexcept { return nodes_[static_cast<std::size_t>(id)]; }
@@ -417,6 +425,15 @@ class CalendarQueue {
     current_bucket_ = 0;
   }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(nodes_, bucket_head_, overflow_, size_, operations_since_rebuild_, current_, base_,
+            inverse_width_, window_end_, bucket_count_, current_bucket_);
+  }
+
+ private:
   std::vector<Node> nodes_;                 // one per particle
   std::vector<std::int32_t> bucket_head_;   // first particle of each bucket's list
   std::vector<OverflowEntry> overflow_;     // events at or after window_end_, unsorted

@@ -133,6 +133,10 @@ class CellCrossing {
   struct StencilEntry {
     std::int32_t cell;
     Vec3<double> shift;
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(cell, shift);
+    }
   };
 
   [[nodiscard]] Index cell_index_of(const Vec3<double>& r) const {
@@ -176,6 +180,14 @@ class CellCrossing {
     }
   }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(lengths_, counts_, cell_length_, members_, stencil_start_, stencil_);
+  }
+
+ private:
   Vec3<double> lengths_ = Vec3<double>::Zero();
   std::array<int, 3> counts_{};
   Vec3<double> cell_length_ = Vec3<double>::Ones();

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "granlayer/checkpoint/state_archive.hpp"
 #include "granlayer/collision/hard_sphere.hpp"
 #include "granlayer/core/config.hpp"
 #include "granlayer/core/error.hpp"
@@ -62,6 +63,11 @@ struct EventDrivenOptions {
   std::int64_t rebase_interval = std::int64_t(1) << 22;
   /// Skin of the shell neighbour lists, in diameters (ShellLists only; see ShellListOptions).
   double skin = 0.2;
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(tc_duration, rebase_interval, skin);
+  }
 };
 
 /// The policies of an event-driven scene. Derive and override only what differs:
@@ -84,6 +90,11 @@ struct EventCounts {
   std::int64_t cell_crossings = 0;   ///< neighbour-region exits (cells or shells)
   std::int64_t stale = 0;            ///< predictions found out of date when due
   std::int64_t elastic_by_tc = 0;    ///< collisions made elastic by the TC model
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(collisions, wall_collisions, cell_crossings, stale, elastic_by_tc);
+  }
   /// Every event taken from the queue.
   [[nodiscard]] std::int64_t events() const {
     return collisions + wall_collisions + cell_crossings + stale;
@@ -188,6 +199,20 @@ class EventDrivenEngine {
     start_measurement();
   }
 
+  /// Archives the whole state (checkpoint/state_archive.hpp), queue, neighbour structure,
+  /// random generator and policies included: restore() of it continues the run bit for bit, as
+  /// if it had never stopped. Call between events (not from a policy's hook).
+  void save(StateWriter& writer) const { const_cast<EventDrivenEngine&>(*this).visit_state(writer); }
+
+  /// The engine save() archived. Throws RuntimeError for a state that does not fit this engine
+  /// type (checkpoint files check the type before: see checkpoint/checkpoint.hpp).
+  [[nodiscard]] static EventDrivenEngine restore(StateReader& reader) {
+    EventDrivenEngine engine{Restoring{}};
+    engine.visit_state(reader);
+    engine.check_restored();
+    return engine;
+  }
+
   /// Restarts the observer's averages now (call after equilibration).
   void start_measurement() {
     if constexpr (Observer::active) {
@@ -213,9 +238,14 @@ class EventDrivenEngine {
     }
   }
 
-  /// Runs until simulated time `t` (absolute); spheres are synchronised to `t` afterwards.
-  void run_until(double t) {
+  /// Runs until simulated time `t` (absolute); spheres are synchronised to `t` afterwards. With
+  /// `collision_limit`, stops earlier, at the event where the sphere–sphere collision count
+  /// reaches it (the time is then that event's): calling again goes on exactly as one call
+  /// would have.
+  void run_until(double t,
+                 std::int64_t collision_limit = std::numeric_limits<std::int64_t>::max()) {
     while (true) {
+      if (counts_.collisions >= collision_limit) return;
       const ScheduledEvent next = queue_.next();
       if (next.particle == no_particle || real_time_of(offset_ + next.time) > t) {
         // Never beyond the next event, where the rounding of the conversions could put `t`.
@@ -305,6 +335,10 @@ class EventDrivenEngine {
     double injected = 0;
     double dissipated = 0;
     double since = 0;  ///< simulated time the accounts started
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(injected, dissipated, since);
+    }
   };
   [[nodiscard]] EnergyAccounts energy_accounts() const {
     if constexpr (keeps_energy_accounts) {
@@ -368,12 +402,20 @@ class EventDrivenEngine {
     Vec3<double> v = Vec3<double>::Zero();
     std::uint32_t counter = 0;              // bumped at every velocity change
     std::int32_t last_partner = -1;         // last collision partner, -1 after any other change
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(r, time, v, counter, last_partner);
+    }
   };
   static_assert(sizeof(Sphere) == 64);
   struct Event {
     EventKind kind = EventKind::none;
     std::int32_t partner = -1;          // collision: the other sphere; plate: 0/1; cell: direction code
     std::uint32_t partner_counter = 0;  // collision: partner's counter when predicted
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(kind, partner, partner_counter);
+    }
   };
 
   /// The engine's view for forcing and dissipation policies (KickContext). Sphere indices are
@@ -412,6 +454,36 @@ class EventDrivenEngine {
    private:
     EventDrivenEngine& engine_;
   };
+
+  struct Restoring {};
+  explicit EventDrivenEngine(Restoring) : queue_(0) {}
+
+ public:
+  /// What save() and restore() archive, in order. Scratch space (the prediction batch) and the
+  /// spheres of an event under way (none between events) are left out.
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(geometry_, collision_, options_, forcing_, dissipation_, observer_, random_, queue_,
+            spheres_, user_of_slot_, last_collision_, events_, neighbors_, scale_, accounts_,
+            clock_, offset_, large_, events_since_rebase_, events_since_check_, counts_);
+  }
+
+ private:
+  // The sizes a restored state must agree on, and the slot map a permutation: a checksum-valid
+  // file of another program version could still break these.
+  void check_restored() const {
+    const std::size_t n = spheres_.size();
+    std::vector<bool> seen(n, false);
+    bool fits = user_of_slot_.size() == n && last_collision_.size() == n && events_.size() == n;
+    for (std::size_t k = 0; fits && k < n; ++k) {
+      const Index i = user_of_slot_[k];
+      fits = i >= 0 && std::size_t(i) < n && !seen[std::size_t(i)];
+      if (fits) seen[std::size_t(i)] = true;
+    }
+    if (!fits) fail("the restored state's arrays do not agree with each other");
+    geometry_.validate();
+    collision_.validate();
+  }
 
   [[noreturn]] static void fail(const std::string& what) {
     throw RuntimeError("granlayer: event-driven engine invariant violated: " + what);
@@ -766,6 +838,10 @@ class EventDrivenEngine {
     double real_base = 0;
     double squares = 0;  // Σ |stored v|², kept up to date by kicks
     Index rescalings_since_sum = 0;
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(factor, internal_base, real_base, squares, rescalings_since_sum);
+    }
   };
   struct NoVelocityScale {};
   GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<has_velocity_scale, VelocityScale, NoVelocityScale> scale_;

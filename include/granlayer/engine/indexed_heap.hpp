@@ -134,6 +134,10 @@ class IndexedHeap {
   struct Entry {
     double time;
     std::int32_t particle;
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(time, particle);
+    }
   };
 
   static bool earlier(const Entry& a, const Entry& b) noexcept {
@@ -193,6 +197,14 @@ class IndexedHeap {
     }
   }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(heap_, slot_of_);
+  }
+
+ private:
   std::vector<Entry> heap_;             // heap_[0] is the earliest event
   std::vector<std::int32_t> slot_of_;   // particle → slot in heap_, or not_in_heap
 };

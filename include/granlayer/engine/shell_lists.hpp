@@ -291,6 +291,15 @@ class ShellLists {
     }
     return members_.flat(at);
   }
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(planar_, periodic_, lengths_, diameter_, skin_, range_, counts_, cell_length_, capacity_,
+            size_, stride_, words_, shifts_, members_);
+  }
+
+ private:
   bool planar_ = true;
   std::array<bool, 3> periodic_{};
   Vec3<double> lengths_ = Vec3<double>::Zero();

@@ -31,6 +31,7 @@
 #include <omp.h>
 #endif
 
+#include "granlayer/checkpoint/state_archive.hpp"
 #include "granlayer/collision/restitution.hpp"
 #include "granlayer/collision/spring_dashpot.hpp"
 #include "granlayer/core/config.hpp"
@@ -67,6 +68,12 @@ struct TimeStepOptions {
   /// paper's vibrated layer reaches 0.08, at the rising bottom plate (docs/accuracy.md): the
   /// default leaves it a margin of 1.8.
   S overlap_limit = S(0.15);
+
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(steps_per_contact, skin, near_margin, threads, overlap_limit);
+  }
 };
 
 /// The deepest contact an engine has seen (TimeSteppedEngine::largest_overlap).
@@ -78,6 +85,12 @@ struct OverlapRecord {
   Index sphere = -1;  ///< The sphere; of a pair, the lower index. −1 until a contact is seen.
   Index other = -1;   ///< The other sphere of a pair; −1 for a plate contact.
   int plate = -1;     ///< The plate, 0 bottom and 1 lid; −1 for a pair.
+
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(depth, time, sphere, other, plate);
+  }
 };
 
 /// Energy bookkeeping per unit sphere mass (length²/time²), kept when the probe is active.
@@ -90,6 +103,13 @@ struct SoftEnergyAccounts {
   S dissipated_plate_normal = S(0);
   S dissipated_plate_tangential = S(0);
   S elapsed = S(0);  ///< Simulated time these sums cover (since the last reset).
+
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(plate_work, drive_work, dissipated_pair_normal, dissipated_pair_tangential,
+            dissipated_plate_normal, dissipated_plate_tangential, elapsed);
+  }
 };
 
 namespace detail {
@@ -140,6 +160,48 @@ class TimeSteppedEngine {
   TimeSteppedEngine(Store particles, const Slab<S>& slab, Contact contacts,
                     TimeStepOptions<S> options = {}, Plates plates = {}, BodyForce gravity = {},
                     Probe probe = {})
+      : TimeSteppedEngine(Restoring{}, std::move(particles), slab, contacts, options, plates,
+                          gravity, std::move(probe)) {
+    check_inside_plates();
+    rebuild_list();
+    particles_.forces().setZero(3, particles_.size());
+    if constexpr (rotates) particles_.torques().setZero(3, particles_.size());
+    force_pass</*record=*/false, no_kick>();
+    settle_tallies</*record=*/false>(/*moved=*/false, /*starting=*/true);
+  }
+
+  /// Archives the whole state (checkpoint/state_archive.hpp): the scene, the spheres with their
+  /// forces, the neighbour lists, the probe's sums, the clock. restore() of it continues the run
+  /// bit for bit, as if it had never stopped (on as many threads as it ran on).
+  void save(StateWriter& writer) const {
+    writer(particles_, slab_, contacts_, options_, plates_, gravity_, probe_);
+    const_cast<TimeSteppedEngine&>(*this).visit_progress(writer);
+  }
+
+  /// The engine save() archived. Throws ParameterError or RuntimeError for a state that does not
+  /// fit this engine type (checkpoint files check the type before: checkpoint/checkpoint.hpp).
+  [[nodiscard]] static TimeSteppedEngine restore(StateReader& reader) {
+    Store particles;
+    Slab<S> slab;
+    Contact contacts;
+    TimeStepOptions<S> options;
+    Plates plates;
+    BodyForce gravity;
+    Probe probe;
+    reader(particles, slab, contacts, options, plates, gravity, probe);
+    TimeSteppedEngine engine(Restoring{}, std::move(particles), slab, contacts, options, plates,
+                             gravity, std::move(probe));
+    engine.visit_progress(reader);
+    engine.check_restored();
+    return engine;
+  }
+
+ private:
+  struct Restoring {};
+  // The scene checked and set up, the scratch sized; no force computed yet. The public
+  // constructor goes on from here with the starting state, restore() with the saved one.
+  TimeSteppedEngine(Restoring, Store particles, const Slab<S>& slab, Contact contacts,
+                    TimeStepOptions<S> options, Plates plates, BodyForce gravity, Probe probe)
       : particles_(std::move(particles)),
         slab_(validated(slab)),
         contacts_(contacts),
@@ -157,7 +219,6 @@ class TimeSteppedEngine {
     gravity_.validate();
     dt_ = contacts_.contact_time() / options_.steps_per_contact;
     require_stable_step();
-    check_inside_plates();
     threads_ = std::max(1, options_.threads);
 #if !defined(_OPENMP)
     threads_ = 1;
@@ -168,13 +229,27 @@ class TimeSteppedEngine {
       if constexpr (rotates) buffer.spin_up.setZero(3, particles_.size());
     }
     tallies_.resize(std::size_t(threads_));
-    rebuild_list();
-    particles_.forces().setZero(3, particles_.size());
-    if constexpr (rotates) particles_.torques().setZero(3, particles_.size());
-    force_pass</*record=*/false, no_kick>();
-    settle_tallies</*record=*/false>(/*moved=*/false, /*starting=*/true);
   }
 
+  // What changes as the run goes on, beyond the spheres (save() writes them first).
+  template <class Archive>
+  void visit_progress(Archive& archive) {
+    archive(list_, near_, accounts_, deepest_, time_, steps_, refreshes_, moved_beyond_skin_,
+            moved_beyond_margin_);
+  }
+
+  // A checksum-valid file of another program version could still disagree with itself.
+  void check_restored() const {
+    const Index n = particles_.size();
+    const bool fits = particles_.forces().cols() == n && list_.reference_positions().cols() == n &&
+                      std::isfinite(time_) && steps_ >= 0;
+    if (!fits) {
+      throw RuntimeError("granlayer: the restored soft-sphere state's arrays do not agree with "
+                         "each other");
+    }
+  }
+
+ public:
   /// Advances one time step.
   void step() { run(1); }
 
@@ -236,6 +311,10 @@ class TimeSteppedEngine {
   struct ListRefreshes {
     Index rebuilds = 0;        ///< Verlet list rebuilt from cells (a sphere moved skin/2)
     Index near_refreshes = 0;  ///< near list refiltered from the Verlet list alone
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(rebuilds, near_refreshes);
+    }
   };
   [[nodiscard]] const ListRefreshes& list_refreshes() const { return refreshes_; }
   [[nodiscard]] Probe& probe() requires probing { return probe_; }

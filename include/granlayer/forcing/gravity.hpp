@@ -17,6 +17,12 @@ struct Gravity {
 
   S acceleration = S(9.80);  ///< g (length / time²), >= 0; the paper's 9.80 m/s² by default.
 
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(acceleration);
+  }
+
   void validate() const {
     require_in_range("gravity", acceleration, S(0), std::numeric_limits<S>::max(), "[0, inf)");
   }

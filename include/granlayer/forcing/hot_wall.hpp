@@ -44,6 +44,13 @@ class HotWall {
   /// The kick the next plate collision will give (zero if none is owed).
   [[nodiscard]] Vec3<double> owed_kick() const { return owed_ ? pending_ : Vec3<double>::Zero(); }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(kick_, owed_, pending_);
+  }
+
  private:
   double kick_;
   bool owed_ = false;

@@ -27,6 +27,12 @@ struct KickOptions {
   /// collision, 3 gives three kicks after each.
   double per_collision = 1;
 
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(kick, per_collision);
+  }
+
   void validate() const {
     require_in_range("kick", kick, std::numeric_limits<double>::min(),
                      std::numeric_limits<double>::max(), "(0, inf)");
@@ -81,6 +87,13 @@ class PairKicking {
       const auto a = static_cast<Index>(ctx.random().below(n));
       if (a != i && a != j) return a;
     }
+  }
+
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(options_, credit_);
   }
 
  private:

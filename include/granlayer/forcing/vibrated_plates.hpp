@@ -28,6 +28,11 @@ struct VibratedPlates {
 
   S amplitude = S(0);  ///< A (length), >= 0.
   S frequency = S(0);  ///< ν (1/time), > 0.
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(amplitude, frequency);
+  }
 
   /// Plates at frequency ν whose peak acceleration is Γ times `gravity`: A = Γ g / (2πν)².
   static VibratedPlates from_acceleration(S gamma, S frequency, S gravity) {

@@ -20,6 +20,11 @@ struct PeriodicBox {
   S ly = 0;           ///< Side along y (length units), > 0.
   S lz = 0;           ///< Side along z (length units), > 0.
   S diameter = S(1);  ///< Sphere diameter σ (length units), > 0.
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(lx, ly, lz, diameter);
+  }
 
   static constexpr std::array<bool, 3> periodic{true, true, true};
 

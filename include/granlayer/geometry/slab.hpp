@@ -25,6 +25,11 @@ struct Slab {
   S ly = 0;                ///< Periodic side along y (length units), > 0.
   S height = S(1.75);      ///< Plate-to-plate distance H (length units), >= diameter.
   S diameter = S(1);       ///< Sphere diameter σ (length units), > 0.
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(lx, ly, height, diameter);
+  }
 
   /// Which axes wrap around: x and y do, z is bounded by the plates.
   static constexpr std::array<bool, 3> periodic{true, true, false};

@@ -275,6 +275,10 @@ class VerletList {
     std::int32_t i;
     std::int32_t j;
     std::uint8_t code;
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(i, j, code);
+    }
   };
   static constexpr int unshifted_code = 13;  // image (0, 0, 0)
 
@@ -284,6 +288,16 @@ class VerletList {
     return cutoff + skin;
   }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp): the pairs and the positions they
+  /// were built at. The rest follows from the constructor's arguments; the cell grid is
+  /// rebuilt before each use.
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(reference_, firsts_, seconds_, shift_codes_, shifted_, unshifted_count_, builds_);
+  }
+
+ private:
   CellGrid<S> grid_;
   S range2_;
   S trigger2_;

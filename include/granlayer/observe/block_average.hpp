@@ -28,6 +28,12 @@ class BlockAverage {
   [[nodiscard]] std::size_t count() const { return samples_.size(); }
   [[nodiscard]] const std::vector<double>& samples() const { return samples_; }
 
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(min_blocks_, samples_);
+  }
+
   /// Mean of all samples (0 when empty).
   [[nodiscard]] double mean() const {
     if (samples_.empty()) return 0;

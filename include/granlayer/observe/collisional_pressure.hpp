@@ -103,6 +103,14 @@ class CollisionalPressure {
     last_time_ = time;
   }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(start_time_, last_time_, squared_speeds_, kinetic_integral_, virial_, plate_impulse_);
+  }
+
+ private:
   double start_time_ = 0;
   double last_time_ = 0;
   Vec3<double> squared_speeds_ = Vec3<double>::Zero();

@@ -47,6 +47,13 @@ class PlateWorkTotals {
   /// Mean power per unit sphere mass of both plates together (0 before any step).
   [[nodiscard]] S power() const { return elapsed_ > 0 ? (work_[0] + work_[1]) / elapsed_ : S(0); }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(work_, elapsed_);
+  }
+
  private:
   std::array<S, 2> work_{};
   S elapsed_ = 0;
@@ -60,6 +67,8 @@ class PlateWorkMap {
   using scalar_type = S;
   static constexpr bool active = true;
 
+  /// One bin over a unit square: a map a checkpoint is read into.
+  PlateWorkMap() : PlateWorkMap(XYBins<S>(1, 1, 1)) {}
   explicit PlateWorkMap(const XYBins<S>& bins)
       : bins_(bins), work_{std::vector<S>(std::size_t(bins.count())),
                            std::vector<S>(std::size_t(bins.count()))} {}
@@ -88,6 +97,13 @@ class PlateWorkMap {
   /// Both plates together.
   [[nodiscard]] S power_per_area(Index bin) const {
     return power_per_area(0, bin) + power_per_area(1, bin);
+  }
+
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(bins_, work_, totals_);
   }
 
  private:

@@ -19,6 +19,8 @@ namespace granlayer {
 template <class S = double>
 class LayerFields {
  public:
+  /// One bin over a unit square: fields a checkpoint is read into.
+  LayerFields() : LayerFields(XYBins<S>(1, 1, 1)) {}
   explicit LayerFields(const XYBins<S>& bins)
       : bins_(bins),
         count_(std::size_t(bins.count())),
@@ -70,6 +72,13 @@ class LayerFields {
   }
   /// Spheres seen in `bin` over all snapshots.
   [[nodiscard]] double visits(Index bin) const { return count_[std::size_t(bin)]; }
+
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(bins_, count_, energy_, order_, samples_);
+  }
 
  private:
   XYBins<S> bins_;

@@ -49,6 +49,13 @@ class XYBins {
     return {(S(bin % nx_) + S(0.5)) * bin_width_x(), (S(bin / nx_) + S(0.5)) * bin_width_y()};
   }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(lx_, ly_, nx_, ny_);
+  }
+
  private:
   S lx_;
   S ly_;

@@ -134,6 +134,15 @@ class ParticleStore {
     if (n > old) column.rightCols(n - old).setZero();
   }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp): every column.
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(size_);
+    std::apply([&archive](auto&... columns) { archive(columns...); }, columns_);
+  }
+
+ private:
   Index size_ = 0;
   std::tuple<detail::column_for<S, Fields>...> columns_;
 };

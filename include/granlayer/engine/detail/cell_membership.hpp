@@ -69,6 +69,14 @@ class CellMembership {
     cell_[std::size_t(i)] = -1;
   }
 
+ public:
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(counts_, head_, cell_, next_, previous_);
+  }
+
+ private:
   std::array<int, 3> counts_{1, 1, 1};
   std::vector<std::int32_t> head_, cell_, next_, previous_;
 };
