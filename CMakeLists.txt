@@ -87,4 +87,22 @@ if(PROJECT_IS_TOP_LEVEL)
   if(GRANLAYER_BUILD_EXAMPLES)
     add_subdirectory(examples)
   endif()
+
+  # API reference (optional): with Doxygen installed, `cmake --build <dir> --target docs` writes
+  # HTML from the headers to <dir>/docs/html. The target is not part of `all`; without Doxygen
+  # there is no target and nothing else changes.
+  option(GRANLAYER_DOCS "Add the docs target (Doxygen API reference) when Doxygen is found" ON)
+  if(GRANLAYER_DOCS)
+    find_package(Doxygen QUIET)
+    if(DOXYGEN_FOUND)
+      set(GRANLAYER_DOXYGEN_OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/docs")
+      configure_file(docs/Doxyfile.in "${CMAKE_CURRENT_BINARY_DIR}/Doxyfile" @ONLY)
+      add_custom_target(docs
+        COMMAND "${CMAKE_COMMAND}" -E make_directory "${GRANLAYER_DOXYGEN_OUTPUT}"
+        COMMAND Doxygen::doxygen "${CMAKE_CURRENT_BINARY_DIR}/Doxyfile"
+        WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
+        COMMENT "API reference: ${GRANLAYER_DOXYGEN_OUTPUT}/html/index.html (warnings: doxygen-warnings.log)"
+        VERBATIM)
+    endif()
+  endif()
 endif()

@@ -10,6 +10,8 @@ endfunction()
 
 granlayer_example(granlayer-demo 01_place_and_measure.cpp)
 granlayer_example(granlayer-tutorial-02 02_soft_time_step.cpp --quick)
+granlayer_example(granlayer-tutorial-03 03_compose_event_driven.cpp --quick)
+granlayer_example(granlayer-tutorial-04 04_compose_soft.cpp --quick)
 
 # Runners: command-line programs installed with the library. Their options are parsed by CLI11
 # (Debian libcli11-dev), which only the runners need.
@@ -348,4 +350,16 @@ if(GRANLAYER_BUILD_TESTS)
   set_tests_properties(runner.scene.hard_file runner.scene.hard_override runner.scene.soft_file
     runner.scene.soft_override runner.scene.sweep_flag runner.scene.hard_round_trip
     runner.scene.soft_round_trip PROPERTIES LABELS runner)
+endif()
+
+# Every bad value and contradiction of the three runners refused before anything runs or is
+# written, the message naming the flag, the value and the range; and every --help flag in
+# docs/parameters.md.
+if(GRANLAYER_BUILD_TESTS)
+  add_test(NAME runner.refusals
+    COMMAND ${CMAKE_COMMAND} -DHARD=$<TARGET_FILE:granlayer-hard> -DSOFT=$<TARGET_FILE:granlayer-soft>
+      -DSWEEP=$<TARGET_FILE:granlayer-sweep> -DDOCS=${PROJECT_SOURCE_DIR}/docs/parameters.md
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/refusals
+      -P ${PROJECT_SOURCE_DIR}/tests/programs/refusals.cmake)
+  set_tests_properties(runner.refusals PROPERTIES LABELS runner)
 endif()

@@ -90,25 +90,32 @@ int main(int argc, char** argv) {
   std::string snapshot;
   CLI::App app{"granlayer-hard: one event-driven hard-sphere scene (units: sigma = m = 1, "
                "initial kT = 1)"};
-  auto* n_option = app.add_option("--n", scene.n, "number of spheres")->check(CLI::Range(1L, 100000000L));
+  auto* n_option = app.add_option("--n", scene.n, "number of spheres")
+                       ->transform(programs::whole_number())
+                       ->check(CLI::Range(1L, 100000000L));
   auto* l_option = app.add_option("--l", scene.side, "box side L (sigma); slab: L x L x H")
-                       ->check(CLI::PositiveNumber);
+                       ->check(programs::positive());
   n_option->excludes(l_option);
-  app.add_option("--density", scene.density, "rho = N sigma^3 / V (slab: V = L^2 H); required")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--density", scene.density, "rho = N sigma^3 / V (slab: V = L^2 H); required, "
+                 "up to the close packing of the geometry")
+      ->check(programs::positive());
   app.add_option("--height", scene.height, "plate gap H in sigma (slab)")->capture_default_str()
-      ->check(CLI::Range(1.0, 10.0));
+      ->check(programs::within(1.0, 10.0));
   app.add_option("--e", scene.e, "sphere-sphere restitution, (0, 1]")->capture_default_str()
       ->check(above_zero_up_to(1.0));
   app.add_option("--e-wall", scene.e_wall, "sphere-plate restitution, (0, 1]; default: e")
       ->check(above_zero_up_to(1.0));
   app.add_option("--equilibrate", scene.equilibrate,
                  "sphere-sphere collisions before measuring; default 20 N")
+      ->transform(programs::whole_number())
       ->check(CLI::NonNegativeNumber);
   app.add_option("--collisions", scene.collisions,
-                 "sphere-sphere collisions measured; default 100 N")
+                 "sphere-sphere collisions measured (2e6 and the like are fine); default 100 N")
+      ->transform(programs::whole_number())
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--seed", scene.seed, "random seed")->capture_default_str();
+  app.add_option("--seed", scene.seed, "random seed, a whole number in [0, 2^64)")
+      ->capture_default_str()
+      ->check(programs::within(0, 18446744073709551615.0));
   app.add_option("--geometry", scene.geometry, "slab or periodic")->capture_default_str()
       ->check(CLI::IsMember({"slab", "periodic"}));
   app.add_option("--neighbors", scene.neighbors,
@@ -120,7 +127,7 @@ int main(int argc, char** argv) {
       ->check(above_zero_up_to(1.0));
   app.add_option("--tc", scene.tc,
                  "TC-model duration (time units); default 0 if elastic, else 1e-5")
-      ->check(CLI::NonNegativeNumber);
+      ->check(programs::non_negative());
   app.add_option("--forcing", scene.forcing, "none, global-kick, local-kick or hot-wall")
       ->capture_default_str()
       ->check(CLI::IsMember(programs::forcing_names));
@@ -166,6 +173,8 @@ int main(int argc, char** argv) {
     programs::finish_run_control(control, flags, "collisions");
     if (!control.resume.empty() && scene.collisions >= 0) control.further = scene.collisions;
     if (!snapshot.empty()) programs::check_writable("snapshot", snapshot);
+    // Every refusal of the scene comes before anything is written.
+    if (control.resume.empty()) programs::check_layered_start_of(programs::resolve(scene));
     if (!scene_out.empty()) programs::write_scene_file(app, scene_out);
     programs::ProgressMeter meter(stderr, programs::progress_mode(flags), "collisions");
     control.progress = &meter;

@@ -75,6 +75,7 @@
 #include "run_control_options.hpp"
 #include "trajectory_output.hpp"
 #include "scene_file.hpp"
+#include "start_checks.hpp"
 #include "table_file.hpp"
 
 using namespace granlayer;
@@ -199,9 +200,11 @@ SpringDashpot<> contacts_of(const Scene& scene) {
 // Contradictory settings are refused before anything runs.
 Setup setup_of(const Scene& scene) {
   if (!scene.amplitude && scene.gravity == 0 && scene.gamma_accel != 0) {
-    throw ParameterError("gamma-accel", "granlayer-soft: --gamma-accel is the plate acceleration "
-                                        "in units of g and means nothing with --gravity 0; "
-                                        "give the plates' --amplitude (m) instead");
+    throw ParameterError("gamma-accel", "granlayer-soft: --gamma-accel " +
+                                            detail::format_value(scene.gamma_accel) +
+                                            " is the plate acceleration in units of g and means "
+                                            "nothing with --gravity 0; give the plates' "
+                                            "--amplitude (m) instead, or --gamma-accel 0");
   }
   if (scene.bin > scene.l) {
     throw ParameterError("bin", "granlayer-soft: --bin: value " + detail::format_value(scene.bin) +
@@ -213,6 +216,9 @@ Setup setup_of(const Scene& scene) {
   setup.slab = {.lx = scene.l * sigma, .ly = scene.l * sigma, .height = scene.gap * sigma,
                 .diameter = sigma};
   setup.slab.validate();
+  programs::check_close_packing("--n, --l", "density", density_of(setup.slab, Index(scene.n)),
+                                true, scene.gap, "--gap");
+  programs::check_layered_start("--n, --l", setup.slab, Index(scene.n));
   setup.contacts = contacts_of(scene);
   if (scene.amplitude) {
     setup.amplitude = *scene.amplitude;
@@ -637,7 +643,8 @@ std::string flag_of(const std::string& parameter) {
       {"restitution", "--restitution"}, {"contact_time", "--contact-time"},
       {"steps_per_contact", "--steps-per-contact"}, {"skin", "--skin"},
       {"overlap_limit", "--overlap-limit"},
-      {"threads", "--threads"}, {"bin_size", "--bin"}, {"duration", "--time"}};
+      {"threads", "--threads"}, {"bin_size", "--bin"}, {"duration", "--time"},
+      {"trajectory", "--trajectory"}};
   const auto found = flags.find(parameter);
   return found == flags.end() ? std::string() : found->second;
 }
@@ -649,6 +656,7 @@ int main(int argc, char** argv) {
   CLI::App app{"granlayer-soft: the soft-sphere vibrated layer (SI units; --l, --gap and --bin "
                "in sphere diameters)"};
   app.add_option("--n", scene.n, "number of spheres")->capture_default_str()
+      ->transform(programs::whole_number())
       ->check(within(1, 1e7));
   app.add_option("--l", scene.l, "box side L in sigma (L x L, periodic)")->capture_default_str()
       ->check(within(3, 1e4));
@@ -719,7 +727,9 @@ int main(int argc, char** argv) {
                  "to split --time evenly")
       ->capture_default_str()
       ->check(above_zero_up_to(1e6));
-  app.add_option("--seed", scene.seed, "random seed")->capture_default_str();
+  app.add_option("--seed", scene.seed, "random seed, a whole number in [0, 2^64)")
+      ->capture_default_str()
+      ->check(within(0, 18446744073709551615.0));
   app.add_option("--threads", scene.threads, "threads for the force loop (OpenMP builds)")
       ->capture_default_str()
       ->check(within(1, 1024));

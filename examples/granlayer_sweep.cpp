@@ -90,6 +90,12 @@ std::vector<HardScene> expand(const SweepRequest& request) {
       "--forcing", request.forcings, forcing_names);
   const std::vector<std::string> dissipations =
       parse_word_list("--dissipation", request.dissipations, dissipation_names);
+  if (!request.kicks.empty() &&
+      std::all_of(forcings.begin(), forcings.end(), [](const std::string& f) { return f == "none"; })) {
+    throw ParameterError("--kick", "--kick " + request.kicks +
+                                       " given without a --forcing; allowed only with --forcing "
+                                       "global-kick, local-kick or hot-wall");
+  }
   const std::vector<double> kicks = request.kicks.empty()
                                         ? std::vector<double>{default_kick}
                                         : parse_in_range("--kick", request.kicks, 0, 1e6, true);
@@ -291,24 +297,24 @@ int main(int argc, char** argv) {
                  "CSV of points: a header naming some of density, e, e_wall, forcing, dissipation, "
                  "kick, seed, and one row per point (or range); other flags apply to every row")
       ->check(CLI::ExistingFile);
-  auto* l_option = app.add_option("--l", side, "box side L in sigma (default 40)")->check(CLI::PositiveNumber);
+  auto* l_option = app.add_option("--l", side, "box side L in sigma (default 40)")->check(positive());
   app.add_option("--n", n, "number of spheres (instead of --l)")->check(CLI::Range(1L, 100000000L))->excludes(l_option);
   app.add_option("--height", request.base.height, "plate gap H in sigma")->capture_default_str()
-      ->check(CLI::Range(1.0, 10.0));
+      ->check(within(1.0, 10.0));
   app.add_option("--geometry", request.base.geometry, "slab or periodic")->capture_default_str()
       ->check(CLI::IsMember({"slab", "periodic"}));
   app.add_option("--equilibrate-per-sphere", request.base.equilibrate_per_sphere,
                  "sphere-sphere collisions per sphere before measuring")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(non_negative());
   app.add_option("--collisions-per-sphere", request.base.collisions_per_sphere,
                  "sphere-sphere collisions per sphere measured")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(non_negative());
   app.add_option("--neighbors", request.base.neighbors, "cells or list")->capture_default_str()
       ->check(CLI::IsMember({"cells", "list"}));
   app.add_option("--skin", request.base.skin, "shell skin of --neighbors list, (0, 1]")
       ->capture_default_str()->check(above_zero_up_to(1.0));
   app.add_option("--tc", request.base.tc, "TC-model duration; default 0 if elastic, else 1e-5")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app.add_option("--kicks-per-collision", request.base.kicks_per_collision,
                  "pair kicks per sphere-sphere collision, in (0, 1e9]")
       ->capture_default_str()->check(above_zero_up_to(1e9));
@@ -317,21 +323,23 @@ int main(int argc, char** argv) {
   app.add_option("--shard", shard_text, "K/M: run only points K, K+M, K+2M, ... (0 <= K < M)")
       ->capture_default_str();
   app.add_flag("--dry-run", dry_run, "list the points to run and stop");
-  app.add_option("--fit-out", fit_out, "write the fitted windows to this CSV file");
-  app.add_flag("--no-fit", no_fit, "do not fit after the sweep");
+  auto* fit_out_option = app.add_option("--fit-out", fit_out, "write the fitted windows to this CSV file");
+  auto* no_fit_option = app.add_flag("--no-fit", no_fit, "do not fit after the sweep")
+                            ->excludes(fit_out_option);
   app.add_option("--fit-only", fit_only, "fit these sweep files (read together) and run nothing")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)
+      ->excludes(no_fit_option);
   // --out is kept in the scene: read back, the scene resumes the same sweep file.
   std::string scene_out;
   accept_scene_file(app, scene_out, {"--dry-run"});
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (!scene_out.empty() && rank == 0) write_scene_file(app, scene_out);
     if (!fit_only.empty()) {
       if (!out.empty() || !request.densities.empty()) {
         throw ParameterError("--fit-only", "--fit-only runs nothing: give no --out or --density with it");
       }
+      if (!scene_out.empty() && rank == 0) write_scene_file(app, scene_out);
       SweepTable all;
       for (const std::string& path : fit_only) {
         SweepTable table = read_sweep_file(path, false, stderr);
@@ -358,6 +366,8 @@ int main(int argc, char** argv) {
     }
     std::vector<HardScene> points =
         points_file.empty() ? expand(request) : expand_points_file(points_file, request);
+    // Written once every point has passed its checks: a refused sweep writes nothing.
+    if (!scene_out.empty() && rank == 0) write_scene_file(app, scene_out);
     // A point listed twice (two rows of --points, or a value repeated in a list) runs once.
     std::set<std::string> keys;
     std::erase_if(points, [&](const HardScene& p) { return !keys.insert(point_key(p)).second; });

@@ -11,6 +11,7 @@
 // (`sample_every` × N sphere–sphere collisions apart, N by default, converted to time with the
 // collision rate of the equilibration); their error bars come from block averaging.
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <complex>
 #include <limits>
@@ -40,6 +41,7 @@
 
 #include "interrupts.hpp"
 #include "run_control.hpp"
+#include "start_checks.hpp"
 #include "trajectory_output.hpp"
 
 namespace granlayer::programs {
@@ -127,10 +129,10 @@ struct SceneEntry {
   bool text;
 };
 inline std::vector<SceneEntry> scene_entries(const HardScene& s) {
-  auto number = [](double x) {
+  auto number = [](double x) {  // the shortest text that reads back as x: 0.2 stays "0.2"
     char text[32];
-    std::snprintf(text, sizeof text, "%.17g", x);
-    return std::string(text);
+    const auto end = std::to_chars(text, text + sizeof text, x).ptr;
+    return std::string(text, end);
   };
   std::vector<SceneEntry> entries = {
       {"n", std::to_string(s.n.value_or(0)), false},
@@ -431,29 +433,42 @@ HardResults dispatch(const G& geometry, Index n, const HardScene& scene, RunCont
 inline void check_combination(const HardScene& scene) {
   const double e_wall = scene.wall_restitution();
   if (!scene.n && !scene.side) throw ParameterError("n", "give --n or --l");
-  if (!(scene.density > 0)) {
+  if (scene.density == 0) {
     throw ParameterError("density", "give --density, rho = N sigma^3 / V > 0");
   }
+  const bool slab = scene.geometry == "slab";
+  check_close_packing("--density", "value", scene.density, slab, scene.height, "--height");
   if (scene.dissipation == "global-sink") {
     if (scene.forcing == "none") {
       throw ParameterError("dissipation", "--dissipation global-sink needs a --forcing (it "
                                           "removes what the kicks put in)");
     }
     if (scene.e != 1 || e_wall != 1) {
-      throw ParameterError("e", "the global sink keeps collisions elastic; allowed: --e 1 and "
-                                "--e-wall 1 with --dissipation global-sink");
+      throw ParameterError("e", "--e " + detail::format_value(scene.e) + ", --e-wall " +
+                                    detail::format_value(e_wall) +
+                                    ": the global sink keeps collisions elastic; allowed: --e 1 "
+                                    "and --e-wall 1 with --dissipation global-sink");
     }
-  } else if (scene.forcing != "none" && scene.e == 1 && e_wall == 1) {
+  } else if (scene.forcing != "none" && scene.e == 1 && (e_wall == 1 || !slab)) {
+    // Without plates --e-wall takes nothing away.
     throw ParameterError("forcing", "--forcing " + scene.forcing +
                                         " with elastic collisions and no sink heats without "
-                                        "bound; give --e < 1 or --dissipation global-sink");
+                                        "bound; give --e < 1" + (slab ? " (or --e-wall < 1)" : "") +
+                                        " or --dissipation global-sink");
+  }
+  if (!slab && e_wall != scene.e) {
+    throw ParameterError("e-wall", "--e-wall " + detail::format_value(e_wall) +
+                                       " needs plates: the periodic box has none; allowed only "
+                                       "with --geometry slab");
   }
   if (scene.forcing == "hot-wall" && scene.geometry != "slab") {
     throw ParameterError("forcing", "--forcing hot-wall needs plates; allowed only with "
                                     "--geometry slab");
   }
   if (scene.kick && scene.forcing == "none") {
-    throw ParameterError("kick", "--kick given without a --forcing");
+    throw ParameterError("kick", "--kick " + detail::format_value(*scene.kick) +
+                                     " given without a --forcing; allowed only with --forcing "
+                                     "global-kick, local-kick or hot-wall");
   }
 }
 
@@ -470,6 +485,27 @@ inline HardScene resolve(HardScene scene) {
                       : cubic_box_for_density<double>(*scene.n, scene.density).lx;
   }
   const double side = *scene.side;
+  // The side from --n and --density, or N from --l and --density, within what the run takes.
+  const double given_n = scene.n ? double(*scene.n)
+                                 : scene.density * side * side * (slab ? scene.height : side);
+  if (!(given_n <= 1e8)) {
+    throw ParameterError("l", "--l " + detail::format_value(side) + " with --density " +
+                                  detail::format_value(scene.density) + " makes " +
+                                  detail::format_value(given_n) +
+                                  " spheres, outside --n's range [1, 1e8]");
+  }
+  const double smallest = scene.neighbors == "list" ? 3 * (1 + 2 * scene.skin) : 3;
+  if (!(side >= smallest * (1 + 1e-9))) {
+    const std::string what = scene.n ? "--n " + std::to_string(*scene.n) + " with --density " +
+                                           detail::format_value(scene.density) + ": box side "
+                                     : std::string("--l: value ");
+    throw ParameterError("l", what + detail::format_value(side) + " is outside (" +
+                                  detail::format_value(smallest) + ", inf) (sigma): " +
+                                  (scene.neighbors == "list"
+                                       ? "the neighbour lists need 3 (1 + 2 --skin) sigma"
+                                       : "the cells need 3 sigma") +
+                                  "; give more spheres or a lower density");
+  }
   const Index n = scene.n ? Index(*scene.n)
                   : slab  ? number_for_density(Slab<>{.lx = side, .ly = side, .height = scene.height},
                                                scene.density)
@@ -482,6 +518,19 @@ inline HardScene resolve(HardScene scene) {
   if (scene.tc < 0) scene.tc = scene.e < 1 || *scene.e_wall < 1 ? 1e-5 : 0.0;
   if (scene.forcing != "none") scene.kick = scene.kick.value_or(default_kick);
   return scene;
+}
+
+/// Throws ParameterError, naming --density and the most spheres it holds, unless the layered
+/// start holds the `resolved` scene's N spheres in its box. granlayer-hard checks this before it
+/// runs; granlayer-sweep lets such a point fail when it runs, reported among the others.
+inline void check_layered_start_of(const HardScene& resolved) {
+  const double side = *resolved.side;
+  const Index n = Index(*resolved.n);
+  if (resolved.geometry == "slab") {
+    check_layered_start("--density", Slab<>{.lx = side, .ly = side, .height = resolved.height}, n);
+  } else {
+    check_layered_start("--density", PeriodicBox<>{.lx = side, .ly = side, .lz = side}, n);
+  }
 }
 
 /// Builds the scene's geometry (a square slab or a cubic box, from N or L and the density),

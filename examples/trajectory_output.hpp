@@ -6,6 +6,7 @@
 // Checkpoints keep when the next frame is due and how long the file was: a resumed run cuts the
 // file back to that length (frames a killed run wrote after its last checkpoint) and appends,
 // so the file ends as the uninterrupted run's would.
+#include <algorithm>
 #include <complex>
 #include <cstdint>
 #include <filesystem>
@@ -18,11 +19,12 @@
 
 namespace granlayer::programs {
 
-/// |ψ8_i| of every sphere, from Psi8Meter::per_particle(): a frame's "psi8" column.
+/// |ψ8_i| of every sphere, from Psi8Meter::per_particle(): a frame's "psi8" column. A mean
+/// of unit phases, at most 1; rounding could put it an ulp above, which no reader should see.
 inline std::vector<double> magnitudes(const std::vector<std::complex<double>>& values) {
   std::vector<double> out;
   out.reserve(values.size());
-  for (const auto& value : values) out.push_back(std::abs(value));
+  for (const auto& value : values) out.push_back(std::min(1.0, std::abs(value)));
   return out;
 }
 

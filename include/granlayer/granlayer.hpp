@@ -6,6 +6,16 @@
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
+#include "granlayer/core/version.hpp"
+
+#include "granlayer/checkpoint/checkpoint.hpp"
+#include "granlayer/checkpoint/checkpoint_file.hpp"
+#include "granlayer/checkpoint/state_archive.hpp"
+
+#include "granlayer/io/extended_xyz.hpp"
+#include "granlayer/io/lammps_dump.hpp"
+#include "granlayer/io/trajectory.hpp"
+#include "granlayer/io/trajectory_frame.hpp"
 
 #include "granlayer/geometry/close_packing.hpp"
 #include "granlayer/geometry/concepts.hpp"

@@ -15,6 +15,8 @@
 
 namespace granlayer {
 
+/// The hot wall as an event-driven forcing (EventForcing): in-plane kicks at plate collisions,
+/// in pairs of opposite kicks (see the file comment). It acts only where there are plates (Slab).
 class HotWall {
  public:
   HotWall() : HotWall(0.1) {}

@@ -14,6 +14,7 @@
 
 namespace granlayer {
 
+/// Kurtosis of the velocity components, horizontal and vertical: 3 for a Maxwellian.
 struct VelocityKurtosis {
   double horizontal = 0;  ///< ⟨c⁴⟩/⟨c²⟩² over the x and y components pooled
   double vertical = 0;    ///< the same for z
