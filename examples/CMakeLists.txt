@@ -184,13 +184,16 @@ if(GRANLAYER_BUILD_TESTS)
       PASS_REGULAR_EXPRESSION "Psi8 rises[^\n]*\n  Psi8 bends[^\n]*\n[^\n]*P_xy/T flat[^\n]*\n.*wrote [^\n]*figure1_quick.png")
     set_tests_properties(scripts.reproduce_all PROPERTIES
       PASS_REGULAR_EXPRESSION "wrote [^\n]*figure1.png.*wrote [^\n]*figure2.png.*wrote [^\n]*figure3.png.*wrote [^\n]*figure4.png.*wrote [^\n]*figure5.png.*wrote [^\n]*figure6.png[^\n]*\n.*reproduce: all done")
-    # scripts/accuracy end to end on tiny runs: every measurement, table and plot.
-    set(dir ${CMAKE_CURRENT_BINARY_DIR}/accuracy_quick)
-    add_test(NAME scripts.accuracy_quick
-      COMMAND bash -c "rm -rf '${dir}' && '${PROJECT_SOURCE_DIR}/scripts/accuracy' --quick --out '${dir}' --build '${PROJECT_BINARY_DIR}'")
-    set_tests_properties(scripts.accuracy_quick PROPERTIES LABELS scripts
-      FAIL_REGULAR_EXPRESSION "no data for the table"
-      PASS_REGULAR_EXPRESSION "wrote [^\n]*accuracy_hard_skin.png\n[^\n]*wrote [^\n]*accuracy.md \\(11 tables\\)")
+    # scripts/accuracy end to end on tiny runs: every measurement, table and plot. It runs the
+    # benchmarks, so it needs them built.
+    if(GRANLAYER_BUILD_BENCHMARKS)
+      set(dir ${CMAKE_CURRENT_BINARY_DIR}/accuracy_quick)
+      add_test(NAME scripts.accuracy_quick
+        COMMAND bash -c "rm -rf '${dir}' && '${PROJECT_SOURCE_DIR}/scripts/accuracy' --quick --out '${dir}' --build '${PROJECT_BINARY_DIR}'")
+      set_tests_properties(scripts.accuracy_quick PROPERTIES LABELS scripts
+        FAIL_REGULAR_EXPRESSION "no data for the table"
+        PASS_REGULAR_EXPRESSION "wrote [^\n]*accuracy_hard_skin.png\n[^\n]*wrote [^\n]*accuracy.md \\(11 tables\\)")
+    endif()
   endif()
 endif()
 

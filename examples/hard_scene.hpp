@@ -465,6 +465,13 @@ inline void check_combination(const HardScene& scene) {
     throw ParameterError("forcing", "--forcing hot-wall needs plates; allowed only with "
                                     "--geometry slab");
   }
+  if (scene.kicks_per_collision != 1 && scene.forcing != "global-kick" &&
+      scene.forcing != "local-kick") {
+    throw ParameterError("kicks-per-collision",
+                         "--kicks-per-collision " + detail::format_value(scene.kicks_per_collision) +
+                             " with --forcing " + scene.forcing +
+                             ": pair kicks come only with --forcing global-kick or local-kick");
+  }
   if (scene.kick && scene.forcing == "none") {
     throw ParameterError("kick", "--kick " + detail::format_value(*scene.kick) +
                                      " given without a --forcing; allowed only with --forcing "

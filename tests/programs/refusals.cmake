@@ -116,6 +116,9 @@ refusal(hard_forcing_elastic_periodic HARD
   "--forcing local-kick with elastic collisions and no sink heats without bound"
   ${h} --density 0.5 --geometry periodic --forcing local-kick --e-wall 0.9)
 refusal(hard_kick_without_forcing HARD "--kick 0\\.2 given without a --forcing" ${hd} --kick 0.2)
+refusal(hard_kicks_per_collision_without_pair_kicks HARD
+  "--kicks-per-collision 3 with --forcing hot-wall: pair kicks come only with --forcing global-kick"
+  ${hd} --e 0.9 --forcing hot-wall --kicks-per-collision 3)
 refusal(hard_sink_without_forcing HARD "--dissipation global-sink needs a --forcing"
   ${hd} --dissipation global-sink)
 refusal(hard_sink_inelastic HARD
