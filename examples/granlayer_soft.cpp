@@ -386,7 +386,6 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     writer(a);
     write_checkpoint_file(path, {.version = version_string(), .kind = kind,
                                  .description = control.scene_record, .state = writer.bytes()});
-    out.ending.checkpoint_written = path;
   };
   // Between chunks: the progress line, a checkpoint when due, and an interrupt. True: stop.
   auto serve = [&]() {
@@ -397,14 +396,8 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
         control.progress->update("settle", double(engine->steps()), double(settle_target));
       }
     }
-    if (const int signal_number = programs::interrupt_signal(); signal_number != 0) {
-      save(control.checkpoint.empty() ? programs::interrupted_checkpoint("granlayer-soft")
-                                      : control.checkpoint);
-      out.ending.interrupted_by = signal_number;
-      return true;
-    }
-    if (!control.checkpoint.empty() && control.schedule.due(engine->steps())) save(control.checkpoint);
-    return false;
+    return programs::serve_checkpoints(control, out.ending, "granlayer-soft", engine->steps(),
+                                       save);
   };
   control.schedule.start(engine->steps());
 
@@ -453,36 +446,31 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     stop = serve();
   }
   if (control.progress != nullptr) control.progress->finish();
-  if (!stop && !control.checkpoint.empty()) save(control.checkpoint);
+  if (!stop && !control.checkpoint.empty()) {
+    save(control.checkpoint);
+    out.ending.checkpoint_written = control.checkpoint;
+  }
   if (trajectory) trajectory->close();
-  const Index settle_steps = a.settle_steps;
-  const double settle_overlap = a.settle_overlap;
-  const Index samples = a.samples;
-  const double sum_th = a.sum_th, sum_tv = a.sum_tv, sum_psi8 = a.sum_psi8,
-               sum_psi8_local = a.sum_psi8_local;
-  Matrix3X<double> middle_positions = a.middle_positions;
-  const double middle_time = a.middle_time;
-  std::optional<LayerFields<>>& fields = a.fields;
-  out.scene = scene;
 
-  out.middle_positions = std::move(middle_positions);
-  out.middle_time = middle_time;
+  out.scene = scene;
+  out.middle_positions = std::move(a.middle_positions);
+  out.middle_time = a.middle_time;
   out.wall_seconds = seconds_since(averaging_start);
   out.wall_seconds_stepping = stepping;
   out.wall_seconds_total = seconds_since(clock_start);
   out.n = n;
-  out.settle_steps = settle_steps;
-  out.steps = engine->steps() - settle_steps;
+  out.settle_steps = a.settle_steps;
+  out.steps = engine->steps() - a.settle_steps;
   out.dt = engine->dt();
   out.sim_time = engine->time();
   out.threads = engine->threads();
-  out.max_overlap = std::max(settle_overlap, engine->largest_overlap().depth);
-  out.samples = samples;
-  if (samples > 0) {
-    out.temperature_horizontal = sum_th / double(samples);
-    out.temperature_vertical = sum_tv / double(samples);
-    out.psi8 = sum_psi8 / double(samples);
-    out.psi8_local = sum_psi8_local / double(samples);
+  out.max_overlap = std::max(a.settle_overlap, engine->largest_overlap().depth);
+  out.samples = a.samples;
+  if (a.samples > 0) {
+    out.temperature_horizontal = a.sum_th / double(a.samples);
+    out.temperature_vertical = a.sum_tv / double(a.samples);
+    out.psi8 = a.sum_psi8 / double(a.samples);
+    out.psi8_local = a.sum_psi8_local / double(a.samples);
   }
   const PlateWorkTotals<>& totals = totals_of(engine->probe());
   const double elapsed = totals.elapsed();
@@ -505,8 +493,8 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     out.fields.reserve(std::size_t(bins.count()));
     for (Index bin = 0; bin < bins.count(); ++bin) {
       const Vec2<double> c = bins.center(bin);
-      out.fields.push_back({c.x(), c.y(), fields->number_density(bin),
-                            fields->temperature_horizontal(bin), fields->order(bin),
+      out.fields.push_back({c.x(), c.y(), a.fields->number_density(bin),
+                            a.fields->temperature_horizontal(bin), a.fields->order(bin),
                             engine->probe().power_per_area(bin) * setup.mass});
     }
   }

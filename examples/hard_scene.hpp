@@ -13,11 +13,11 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
-#include <complex>
-#include <limits>
-#include <cstdio>
 #include <cmath>
+#include <complex>
 #include <cstdint>
+#include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -39,7 +39,6 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/velocity_distribution.hpp>
 
-#include "interrupts.hpp"
 #include "run_control.hpp"
 #include "start_checks.hpp"
 #include "trajectory_output.hpp"
@@ -278,7 +277,6 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     writer(m);
     write_checkpoint_file(path, {.version = version_string(), .kind = kind,
                                  .description = scene_toml(scene), .state = writer.bytes()});
-    out.ending.checkpoint_written = path;
   };
   // Between chunks: the progress line, a checkpoint when due, and an interrupt. True: stop.
   auto serve = [&]() {
@@ -290,13 +288,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
         control.progress->update("equilibrate", double(collisions), double(scene.equilibrate));
       }
     }
-    if (const int signal_number = interrupt_signal(); signal_number != 0) {
-      save(control.checkpoint.empty() ? interrupted_checkpoint("granlayer-hard") : control.checkpoint);
-      out.ending.interrupted_by = signal_number;
-      return true;
-    }
-    if (!control.checkpoint.empty() && control.schedule.due(collisions)) save(control.checkpoint);
-    return false;
+    return serve_checkpoints(control, out.ending, "granlayer-hard", collisions, save);
   };
   control.schedule.start(engine->counts().collisions);
 
@@ -363,7 +355,10 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (control.progress != nullptr) control.progress->finish();
   if (trajectory && !stop && trajectory->due(engine->counts().collisions)) write_frame();
-  if (!stop && !control.checkpoint.empty()) save(control.checkpoint);
+  if (!stop && !control.checkpoint.empty()) {
+    save(control.checkpoint);
+    out.ending.checkpoint_written = control.checkpoint;
+  }
   if (trajectory) trajectory->close();
 
   out.n = n;

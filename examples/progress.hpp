@@ -3,6 +3,7 @@
 // time left, rewritten in place at most twice a second. Quiet when stderr is not a terminal
 // (logs and pipes get no carriage returns) or with --quiet. The run loop calls update() between
 // samples only, so the hot loop never sees it; benchmarks/runner_progress.cpp measures the cost.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "checkpoint_schedule.hpp"
+#include "interrupts.hpp"
 #include "progress.hpp"
 
 namespace granlayer::programs {
@@ -32,6 +33,27 @@ struct RunEnding {
 /// Where an interrupted run writes its checkpoint when --checkpoint was not given.
 inline std::string interrupted_checkpoint(const std::string& program) {
   return program + "-interrupted.ckpt";
+}
+
+/// Between two chunks of `program`'s run, at `count` collisions (steps): on an interrupt, the
+/// checkpoint goes to --checkpoint or interrupted_checkpoint and the run must stop (true);
+/// otherwise a checkpoint is written when the schedule says so. `save(path)` writes one.
+template <class Save>
+bool serve_checkpoints(RunControl& control, RunEnding& ending, const std::string& program,
+                       std::int64_t count, Save&& save) {
+  if (const int signal_number = interrupt_signal(); signal_number != 0) {
+    const std::string path =
+        control.checkpoint.empty() ? interrupted_checkpoint(program) : control.checkpoint;
+    save(path);
+    ending.checkpoint_written = path;
+    ending.interrupted_by = signal_number;
+    return true;
+  }
+  if (!control.checkpoint.empty() && control.schedule.due(count)) {
+    save(control.checkpoint);
+    ending.checkpoint_written = control.checkpoint;
+  }
+  return false;
 }
 
 }  // namespace granlayer::programs
