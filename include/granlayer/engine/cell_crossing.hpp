@@ -25,8 +25,13 @@
 
 namespace granlayer {
 
-/// Settings of the cell-crossing neighbour scheme (none: cells are sized by the diameter).
-struct CellCrossingOptions {};
+/// Settings of the cell-crossing neighbour scheme (cells are sized by the diameter).
+struct CellCrossingOptions {
+  /// One layer of cells across a slab's height, whatever the height: needed when flights
+  /// along z are not straight (gravity) or plates move, where a z crossing would not be a
+  /// straight-line exit time.
+  bool span_height = false;
+};
 
 /// Cell lists with cell-crossing events, for the event-driven engine.
 class CellCrossing {
@@ -37,12 +42,13 @@ class CellCrossing {
   /// Cells for `geometry` and `n` spheres. Throws ParameterError naming the side when a
   /// periodic side is shorter than three diameters.
   template <Geometry G>
-  void setup(const G& geometry, Index n, CellCrossingOptions = {}) {
+  void setup(const G& geometry, Index n, CellCrossingOptions options = {}) {
     lengths_ = geometry.lengths();
     const double size = double(geometry.diameter) * (1.0 + 1e-9);
     static constexpr std::array<const char*, 3> names{"lx", "ly", "lz"};
     for (int a = 0; a < 3; ++a) {
       int count = std::max(1, static_cast<int>(std::min(std::floor(lengths_[a] / size), 1e6)));
+      if (a == 2 && !G::periodic[2] && options.span_height) count = 1;
       if (G::periodic[std::size_t(a)] && count < 3) {
         throw ParameterError(names[std::size_t(a)],
                              std::string("granlayer: parameter '") + names[std::size_t(a)] +

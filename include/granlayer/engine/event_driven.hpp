@@ -23,12 +23,27 @@
 ///  - inelastic collapse: with the TC model (Luding & McNamara 1998) a collision, with a sphere
 ///    or a plate, within `tc_duration` of either sphere's previous collision is elastic, which
 ///    bounds the collision rate of a collapsing cluster (against a plate too).
+///
+/// Gravity and vibrated plates (the `body_force` and `plates` policies, as in the soft-sphere
+/// engine). Under gravity every flight is a parabola; two spheres share the acceleration, so
+/// their relative motion stays straight and pair collision times stay those of free flight.
+/// A sphere meets a plate, still or moving as A sin(2πνt), at the earliest root of a
+/// transcendental gap function (plate_contact_time.hpp); restitution `e_wall` acts in the
+/// plate's frame. The plate's phase is kept reduced to [−π, π] at every rebase, so a long run
+/// loses no digits of it.
+///  - resting rule: a sphere the plate would carry along (its rebound slower than the plate's
+///    push can sustain) could collide ever more often and stall the clock, as a bouncing ball
+///    does. It is instead sent off at the speed that makes its hop last `tc_duration` under the
+///    acceleration pressing it on the plate, |a| tc / 2, so a resting sphere costs one event per
+///    tc. The energy this adds is counted apart (EnergyAccounts::lifted, EventCounts::lifted);
+///    it is of order (g tc)² per event. Scenes with gravity or moving plates need tc > 0.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -45,19 +60,24 @@
 #include "granlayer/engine/event_queue.hpp"
 #include "granlayer/engine/free_flight.hpp"
 #include "granlayer/engine/neighbor_scheme.hpp"
+#include "granlayer/engine/plate_contact_time.hpp"
 #include "granlayer/engine/shell_lists.hpp"
+#include "granlayer/forcing/gravity.hpp"
 #include "granlayer/forcing/none.hpp"
+#include "granlayer/forcing/vibrated_plates.hpp"
 #include "granlayer/geometry/concepts.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
 #include "granlayer/neighbor/pairs_within.hpp"
 #include "granlayer/observe/collisional_pressure.hpp"
+#include "granlayer/observe/energy_input.hpp"
 
 namespace granlayer {
 
 /// Settings of the event-driven engine that are not physics.
 struct EventDrivenOptions {
   /// TC model duration (engine time units, >= 0; 0 switches it off): a collision within this
-  /// time of either sphere's previous collision is elastic.
+  /// time of either sphere's previous collision is elastic. With gravity or moving plates it
+  /// is also the shortest hop of a sphere resting on a plate, and must be > 0.
   double tc_duration = 0;
   /// Events between clock rebases, >= 1.
   std::int64_t rebase_interval = std::int64_t(1) << 22;
@@ -81,6 +101,9 @@ struct HardSpherePolicies {
   using dissipation = InelasticCollisions;  ///< a DissipationPolicy
   using observer = NoObserver;              ///< told of every velocity change
   using queue = DefaultEventQueue;          ///< a ParticleEventQueue (CalendarQueue)
+  using plates = StillPlates<double>;       ///< StillPlates or VibratedPlates (slab only)
+  using body_force = NoGravity;             ///< NoGravity or Gravity<double> (slab only)
+  using probe = NoEnergyProbe;              ///< NoEnergyProbe, PlateWorkTotals or PlateWorkMap
 };
 
 /// What happened in a run so far.
@@ -90,10 +113,11 @@ struct EventCounts {
   std::int64_t cell_crossings = 0;   ///< neighbour-region exits (cells or shells)
   std::int64_t stale = 0;            ///< predictions found out of date when due
   std::int64_t elastic_by_tc = 0;    ///< collisions made elastic by the TC model
+  std::int64_t lifted = 0;           ///< plate collisions sent off by the resting rule
   /// What a checkpoint keeps (checkpoint/state_archive.hpp).
   template <class Archive>
   void visit_state(Archive& archive) {
-    archive(collisions, wall_collisions, cell_crossings, stale, elastic_by_tc);
+    archive(collisions, wall_collisions, cell_crossings, stale, elastic_by_tc, lifted);
   }
   /// Every event taken from the queue.
   [[nodiscard]] std::int64_t events() const {
@@ -115,31 +139,60 @@ class EventDrivenEngine {
   using Dissipation = typename Policies::dissipation;
   using Observer = typename Policies::observer;
   using Queue = typename Policies::queue;
+  using Plates = typename Policies::plates;
+  using BodyForce = typename Policies::body_force;
+  using Probe = typename Policies::probe;
   static_assert(ParticleEventQueue<Queue>);
   static_assert(EventNeighborScheme<Neighbors>);
+  static constexpr bool has_gravity = BodyForce::acts;
+  static constexpr bool plates_move = Plates::moves;
+  /// Plate collision times need the transcendental search (or the parabola); without gravity
+  /// and with still plates they stay a division.
+  static constexpr bool curved_plate_times = has_gravity || plates_move;
+  static constexpr bool probing = Probe::active;
+  static_assert(!curved_plate_times || PlateGeometry<G>,
+                "gravity and moving plates need plates: use a Slab");
+  static_assert(!probing || PlateGeometry<G>, "an energy-input probe needs plates: use a Slab");
   /// A dissipation policy that rescales every velocity at once (GlobalSink) gets a global
   /// velocity scale; other scenes store and compute nothing for it.
   static constexpr bool has_velocity_scale = dissipation_rescales_velocities<Dissipation>;
-  /// Energy injected and dissipated are kept when the scene has a forcing.
-  static constexpr bool keeps_energy_accounts = !std::is_same_v<Forcing, NoForcing>;
+  static_assert(!(has_velocity_scale && curved_plate_times),
+                "a rescaling sink keeps flights straight in internal time: it cannot be "
+                "combined with gravity or moving plates");
+  /// Energy injected and dissipated are kept when the scene has a forcing, moving plates or
+  /// gravity (the resting rule's energy).
+  static constexpr bool keeps_energy_accounts =
+      !std::is_same_v<Forcing, NoForcing> || curved_plate_times;
 
   /// Starts from `positions` and `velocities` (3 × N each; positions must not overlap) at time 0.
   /// Throws ParameterError for invalid parameters, sizes or a box under three diameters.
   EventDrivenEngine(const G& geometry, const Matrix3X<double>& positions,
                     const Matrix3X<double>& velocities, Collision collision = {},
                     EventDrivenOptions options = {}, Forcing forcing = {},
-                    Dissipation dissipation = {}, std::uint64_t seed = 1)
+                    Dissipation dissipation = {}, std::uint64_t seed = 1, Plates plates = {},
+                    BodyForce gravity = {}, Probe probe = {})
       : geometry_(geometry),
         collision_(collision),
         options_(options),
         forcing_(forcing),
         dissipation_(dissipation),
+        plates_(plates),
+        gravity_(gravity),
+        probe_(std::move(probe)),
         random_(seed),
         queue_(positions.cols()) {
     geometry_.validate();
     collision_.validate();
-    require_in_range("tc_duration", options_.tc_duration, 0.0, std::numeric_limits<double>::max(),
-                     "[0, inf)");
+    plates_.validate();
+    gravity_.validate();
+    if constexpr (curved_plate_times) {
+      require_in_range("tc_duration", options_.tc_duration, std::numeric_limits<double>::min(),
+                       std::numeric_limits<double>::max(),
+                       "(0, inf) with gravity or moving plates (the resting rule's hop)");
+    } else {
+      require_in_range("tc_duration", options_.tc_duration, 0.0,
+                       std::numeric_limits<double>::max(), "[0, inf)");
+    }
     require_in_range<std::int64_t>("rebase_interval", options_.rebase_interval, 1,
                                    std::numeric_limits<std::int64_t>::max(), "[1, 2^63)");
     if (velocities.cols() != positions.cols()) {
@@ -151,6 +204,9 @@ class EventDrivenEngine {
     const Index n = positions.cols();
     if constexpr (std::is_same_v<Neighbors, ShellLists>) {
       neighbors_.setup(geometry_, n, ShellListOptions{.skin = options_.skin});
+    } else if constexpr (std::is_same_v<Neighbors, CellCrossing>) {
+      // Curved and moving flights along z: cells must span the height (cell_crossing.hpp).
+      neighbors_.setup(geometry_, n, CellCrossingOptions{.span_height = curved_plate_times});
     } else {
       neighbors_.setup(geometry_, n);
     }
@@ -213,14 +269,46 @@ class EventDrivenEngine {
     return engine;
   }
 
-  /// Restarts the observer's averages now (call after equilibration).
+  /// Restarts the observer's averages, the energy accounts and the probe now (call after
+  /// equilibration).
   void start_measurement() {
     if constexpr (Observer::active) {
       Vec3<double> squares = Vec3<double>::Zero();
-      for (const Sphere& s : spheres_) squares += s.v.cwiseProduct(s.v);
+      for (Index i = 0; i < size(); ++i) {
+        const Vec3<double> v = velocity_now(i);
+        squares += v.cwiseProduct(v);
+      }
       observer_.start(time(), squares * (scale() * scale()));
     }
-    if constexpr (keeps_energy_accounts) accounts_ = EnergyAccounts{0, 0, time()};
+    if constexpr (keeps_energy_accounts) accounts_ = EnergyAccounts{.since = time()};
+    if constexpr (probing) {
+      probe_.reset();
+      probe_mark_ = time();
+    }
+  }
+
+  /// The energy-input probe, its time brought up to now (what the plates put in through each
+  /// plate collision: the sphere's kinetic energy change there, unit mass).
+  [[nodiscard]] Probe& probe()
+    requires probing
+  {
+    const double now = time();
+    probe_.end_step(now - probe_mark_);
+    probe_mark_ = now;
+    return probe_;
+  }
+
+  /// The plates and the body force.
+  [[nodiscard]] const Plates& plates() const { return plates_; }
+  [[nodiscard]] const BodyForce& body_force() const { return gravity_; }
+  /// The plates' offset z_b now (0 for still plates): the bottom plate's contact height is
+  /// z_min + z_b, the lid's z_max + z_b.
+  [[nodiscard]] double plate_offset() const {
+    if constexpr (plates_move) {
+      return plates_.amplitude * std::sin(plate_phase_at(clock_));
+    } else {
+      return 0.0;
+    }
   }
 
   /// The forcing and dissipation policies, with their state.
@@ -315,7 +403,7 @@ class EventDrivenEngine {
   /// Velocities (current: velocities change only at events), in the order they were given.
   [[nodiscard]] Matrix3X<double> velocities() const {
     Matrix3X<double> v(3, size());
-    for (Index k = 0; k < size(); ++k) v.col(user_of_slot_[std::size_t(k)]) = sphere(k).v * scale();
+    for (Index k = 0; k < size(); ++k) v.col(user_of_slot_[std::size_t(k)]) = velocity_now(k) * scale();
     return v;
   }
 
@@ -324,20 +412,33 @@ class EventDrivenEngine {
   /// Σ v (unit mass).
   [[nodiscard]] Vec3<double> momentum() const {
     Vec3<double> sum = Vec3<double>::Zero();
-    for (const Sphere& s : spheres_) sum += s.v;
+    for (Index i = 0; i < size(); ++i) sum += velocity_now(i);
     return sum * scale();
+  }
+  /// Σ g z (unit mass): the gravitational energy, 0 without gravity. Heights are the centres'
+  /// z above the slab's bottom face at rest.
+  [[nodiscard]] double potential_energy() const {
+    if constexpr (has_gravity) {
+      double sum = 0;
+      for (Index i = 0; i < size(); ++i) sum += position_now(i).z();
+      return gravity_.acceleration * sum;
+    } else {
+      return 0.0;
+    }
   }
 
   /// Energy put in by the forcing and taken out by dissipation (inelastic collisions or the
   /// sink) since the last start_measurement(), unit mass. Kept only when the scene has a
-  /// forcing (keeps_energy_accounts); zero otherwise.
+  /// forcing, moving plates or gravity (keeps_energy_accounts); zero otherwise. The budget:
+  /// change of kinetic + potential energy = injected − dissipated + lifted.
   struct EnergyAccounts {
-    double injected = 0;
-    double dissipated = 0;
-    double since = 0;  ///< simulated time the accounts started
+    double injected = 0;    ///< by the forcing's kicks and the moving plates' work
+    double dissipated = 0;  ///< by inelastic collisions (plate ones in the plate's frame)
+    double lifted = 0;      ///< by the resting rule (see the file comment)
+    double since = 0;       ///< simulated time the accounts started
     template <class Archive>
     void visit_state(Archive& archive) {
-      archive(injected, dissipated, since);
+      archive(injected, dissipated, lifted, since);
     }
   };
   [[nodiscard]] EnergyAccounts energy_accounts() const {
@@ -379,7 +480,9 @@ class EventDrivenEngine {
     for (Index i = 0; i < size(); ++i) {
       const Vec3<double> p = position_now(i);
       if constexpr (PlateGeometry<G>) {
-        if (p.z() < geometry_.z_min() - tolerance || p.z() > geometry_.z_max() + tolerance) {
+        const double offset = plate_offset();
+        if (p.z() < geometry_.z_min() + offset - tolerance ||
+            p.z() > geometry_.z_max() + offset + tolerance) {
           fail("sphere " + std::to_string(user_of_slot_[std::size_t(i)]) + " is outside the plates");
         }
       }
@@ -425,7 +528,7 @@ class EventDrivenEngine {
     using scalar_type = double;
     explicit View(EventDrivenEngine& engine) : engine_(engine) {}
     [[nodiscard]] Index size() const { return engine_.size(); }
-    [[nodiscard]] Vec3<double> velocity(Index i) const { return engine_.sphere(i).v * engine_.scale(); }
+    [[nodiscard]] Vec3<double> velocity(Index i) const { return engine_.velocity_now(i) * engine_.scale(); }
     /// v_i += dv; only i's events are re-predicted.
     void kick(Index i, const Vec3<double>& dv) { engine_.kick(i, dv); }
     Random& random() { return engine_.random_; }
@@ -465,7 +568,8 @@ class EventDrivenEngine {
   void visit_state(Archive& archive) {
     archive(geometry_, collision_, options_, forcing_, dissipation_, observer_, random_, queue_,
             spheres_, user_of_slot_, last_collision_, events_, neighbors_, scale_, accounts_,
-            clock_, offset_, large_, events_since_rebase_, events_since_check_, counts_);
+            clock_, offset_, large_, events_since_rebase_, events_since_check_, counts_,
+            plates_, gravity_, probe_, phase_base_, probe_mark_);
   }
 
  private:
@@ -518,14 +622,40 @@ class EventDrivenEngine {
   [[nodiscard]] Sphere& sphere(Index i) { return spheres_[std::size_t(i)]; }
   [[nodiscard]] const Sphere& sphere(Index i) const { return spheres_[std::size_t(i)]; }
 
+  // Where sphere i is now, and how fast it moves: its stored state is at its own local time.
   [[nodiscard]] Vec3<double> position_now(Index i) const {
     const Sphere& s = sphere(i);
-    return s.r + s.v * (clock_ - s.time);
+    const double dt = clock_ - s.time;
+    Vec3<double> r = s.r + s.v * dt;
+    if constexpr (has_gravity) r.z() -= 0.5 * gravity_.acceleration * dt * dt;
+    return r;
+  }
+  [[nodiscard]] Vec3<double> velocity_now(Index i) const {
+    const Sphere& s = sphere(i);
+    if constexpr (has_gravity) {
+      Vec3<double> v = s.v;
+      v.z() -= gravity_.acceleration * (clock_ - s.time);
+      return v;
+    } else {
+      return s.v;
+    }
   }
   void bring_to_now(Index i) {
     Sphere& s = sphere(i);
-    s.r += s.v * (clock_ - s.time);
+    const double dt = clock_ - s.time;
+    s.r += s.v * dt;
+    if constexpr (has_gravity) {
+      s.r.z() -= 0.5 * gravity_.acceleration * dt * dt;
+      s.v.z() -= gravity_.acceleration * dt;
+    }
     s.time = clock_;
+  }
+
+  // The plates' phase 2πν t at internal clock `clock` (since the last rebase).
+  [[nodiscard]] double plate_phase_at(double clock) const
+    requires plates_move
+  {
+    return phase_base_ + plates_.angular_frequency() * clock;
   }
 
   // In a large system the next event's sphere is anywhere in memory, its state and its
@@ -556,7 +686,7 @@ class EventDrivenEngine {
     double best = free_flight::never;
     Event event;
 
-    if constexpr (PlateGeometry<G>) {
+    if constexpr (PlateGeometry<G> && !curved_plate_times) {
       int plate = -1;
       const double t = free_flight::plate_collision_time(ri.z(), vi.z(), geometry_.z_min(),
                                                          geometry_.z_max(), plate);
@@ -582,17 +712,32 @@ class EventDrivenEngine {
     ContactBatch& batch = batch_;
     neighbors_.for_each_candidate(i, [&](std::int32_t j, const Vec3<double>& shift) {
       const Sphere& other = spheres_[std::size_t(j)];
-      const Vec3<double> rj = other.r + other.v * (clock_ - other.time) + shift;
+      const double dt = clock_ - other.time;
+      Vec3<double> rj = other.r + other.v * dt + shift;
+      Vec3<double> vj = other.v;
+      if constexpr (has_gravity) {
+        rj.z() -= 0.5 * gravity_.acceleration * dt * dt;
+        vj.z() -= gravity_.acceleration * dt;
+      }
       // The last partner, if it has not changed course either and still touches i, is entered
       // at rest relative to i: such a pair never collides (see the file comment).
       const Vec3<double> rij = ri - rj;
       const bool skip = j == excluded && other.last_partner == std::int32_t(i) &&
                         rij.squaredNorm() < touching2;
-      batch.add(j, rij, skip ? Vec3<double>::Zero().eval() : (vi - other.v).eval());
+      batch.add(j, rij, skip ? Vec3<double>::Zero().eval() : (vi - vj).eval());
       if (batch.full()) batch.take_earliest(contact, best, partner);
     });
     batch.take_earliest(contact, best, partner);
     if (partner >= 0) event = {EventKind::collision, partner, sphere(partner).counter};
+    if constexpr (curved_plate_times) {
+      // Last, so that the root search can stop at the earliest other event.
+      int plate = -1;
+      const double t = curved_plate_time(ri.z(), vi.z(), best, plate);
+      if (t < best) {
+        best = t;
+        event = {EventKind::plate, plate, 0};
+      }
+    }
     events_[std::size_t(i)] = event;
     if (event.kind == EventKind::none) {
       queue_.cancel(i);
@@ -657,8 +802,107 @@ class EventDrivenEngine {
     predict(j);
   }
 
+  // The earliest plate contact of a sphere at height z moving at vz now, before `horizon`, or
+  // `never`; `plate` is set to 0 (bottom) or 1 (lid).
+  [[nodiscard]] double curved_plate_time(double z, double vz, double horizon, int& plate) const
+    requires curved_plate_times
+  {
+    plate_contact::GapFunction bottom, lid;
+    double g = 0;
+    if constexpr (has_gravity) g = gravity_.acceleration;
+    double offset = 0;
+    if constexpr (plates_move) {
+      const double phase = plate_phase_at(clock_);
+      offset = plates_.amplitude * std::sin(phase);
+      bottom.q = -plates_.amplitude;
+      lid.q = plates_.amplitude;
+      bottom.omega = lid.omega = plates_.angular_frequency();
+      bottom.phase = lid.phase = phase;
+    }
+    // Bottom: f = z(t) − z_min − z_b(t); lid: f = z_max + z_b(t) − z(t).
+    bottom.c0 = z - geometry_.z_min() - offset;
+    bottom.c1 = vz;
+    bottom.c2 = -g;
+    lid.c0 = geometry_.z_max() + offset - z;
+    lid.c1 = -vz;
+    lid.c2 = g;
+    const double to_bottom = plate_contact::earliest_contact(bottom, horizon);
+    const double to_lid = plate_contact::earliest_contact(lid, std::min(horizon, to_bottom));
+    plate = to_lid < to_bottom ? 1 : 0;
+    return std::min(to_bottom, to_lid);
+  }
+
   void hit_plate(Index i, int plate) {
-    if constexpr (PlateGeometry<G>) hit_plate_now(i, plate);
+    if constexpr (PlateGeometry<G>) {
+      if constexpr (curved_plate_times) {
+        hit_moving_plate(i, plate);
+      } else {
+        hit_plate_now(i, plate);
+      }
+    }
+  }
+
+  // A plate collision under gravity or with moving plates: restitution in the plate's frame,
+  // then the resting rule (file comment), then the energy records.
+  void hit_moving_plate(Index i, int plate)
+    requires curved_plate_times
+  {
+    bring_to_now(i);
+    Sphere& s = sphere(i);
+    double offset = 0, plate_speed = 0, plate_acceleration = 0;
+    if constexpr (plates_move) {
+      const double phase = plate_phase_at(clock_);
+      const double w = plates_.angular_frequency();
+      offset = plates_.amplitude * std::sin(phase);
+      plate_speed = plates_.amplitude * w * std::cos(phase);
+      plate_acceleration = -plates_.amplitude * w * w * std::sin(phase);
+    }
+    double g = 0;
+    if constexpr (has_gravity) g = gravity_.acceleration;
+    s.r.z() = (plate == 0 ? geometry_.z_min() : geometry_.z_max()) + offset;
+    const double normal = plate == 0 ? 1.0 : -1.0;
+    const Vec3<double> before = s.v;
+    const double approach = (before.z() - plate_speed) * normal;  // < 0 when closing
+    const bool tc_elastic = clock_ - last_collision_[std::size_t(i)] < options_.tc_duration;
+    double rebound = 0;  // the relative normal speed after the collision, >= 0
+    if (Dissipation::elastic_collisions || tc_elastic) {
+      rebound = -approach;
+    } else {
+      rebound = -approach * collision_.wall_restitution;
+    }
+    rebound = std::max(rebound, 0.0);
+    // The acceleration pressing the sphere on the plate: gravity and the plate's own.
+    const double pressing = (g + plate_acceleration) * normal;
+    const double hop = 0.5 * pressing * options_.tc_duration;
+    const double restituted = rebound;
+    if (rebound < hop) {
+      rebound = hop;
+      ++counts_.lifted;
+    }
+    s.v.z() = plate_speed + normal * rebound;
+    last_collision_[std::size_t(i)] = clock_;
+    if constexpr (Observer::active) {
+      observer_.velocity_changed(time(), before, s.v);
+      observer_.plate_collided(plate, s.v.z() - before.z());
+    }
+    // Kinetic energy change = plate's work on the moving plate − loss in its frame + lift.
+    accounts_.injected += plate_speed * (s.v.z() - before.z());
+    accounts_.dissipated += 0.5 * (approach * approach - restituted * restituted);
+    accounts_.lifted += 0.5 * (rebound * rebound - restituted * restituted);
+    if constexpr (probing) {
+      probe_.add_plate_work(s.r, plate, 0.5 * (s.v.squaredNorm() - before.squaredNorm()));
+    }
+    ++s.counter;
+    s.last_partner = -1;
+    ++counts_.wall_collisions;
+    if constexpr (!std::is_same_v<Forcing, NoForcing>) {
+      deferred_ = {i, no_particle};  // predicted below
+      View view(*this);
+      forcing_.after_wall_collision(view, i, plate);
+      dissipation_.after_energy_input(view);
+      deferred_ = {no_particle, no_particle};
+    }
+    predict(i);
   }
 
   void hit_plate_now(Index i, int plate)
@@ -687,6 +931,9 @@ class EventDrivenEngine {
     }
     if constexpr (keeps_energy_accounts) {
       accounts_.dissipated += 0.5 * f * f * (before.squaredNorm() - s.v.squaredNorm());
+    }
+    if constexpr (probing) {
+      probe_.add_plate_work(s.r, plate, 0.5 * f * f * (s.v.squaredNorm() - before.squaredNorm()));
     }
     ++s.counter;
     s.last_partner = -1;
@@ -760,7 +1007,7 @@ class EventDrivenEngine {
 
   [[nodiscard]] double squared_speed_sum() const {
     double sum = 0;
-    for (const Sphere& s : spheres_) sum += s.v.squaredNorm();
+    for (Index i = 0; i < size(); ++i) sum += velocity_now(i).squaredNorm();
     return sum;
   }
   // Real time of internal absolute time τ, and back (identity without a velocity scale).
@@ -797,6 +1044,11 @@ class EventDrivenEngine {
     offset_ += now;
     clock_ = 0;
     events_since_rebase_ = 0;
+    if constexpr (plates_move) {
+      // Reduced at every rebase: the phase never grows with the run's length.
+      phase_base_ = std::remainder(phase_base_ + plates_.angular_frequency() * now,
+                                   2 * std::numbers::pi);
+    }
   }
 
   // Real velocities become the stored ones (scale 1) and internal time restarts at 0 now:
@@ -818,6 +1070,9 @@ class EventDrivenEngine {
   EventDrivenOptions options_;
   GRANLAYER_NO_UNIQUE_ADDRESS Forcing forcing_;
   GRANLAYER_NO_UNIQUE_ADDRESS Dissipation dissipation_;
+  GRANLAYER_NO_UNIQUE_ADDRESS Plates plates_;
+  GRANLAYER_NO_UNIQUE_ADDRESS BodyForce gravity_;
+  GRANLAYER_NO_UNIQUE_ADDRESS Probe probe_;
   GRANLAYER_NO_UNIQUE_ADDRESS Observer observer_;
   Random random_;
   Queue queue_;
@@ -850,6 +1105,12 @@ class EventDrivenEngine {
 
   double clock_ = 0;   // internal time since the last rebase
   double offset_ = 0;  // time of the last rebase
+  struct NoPhase {};
+  // The plates' phase at the last rebase, in [−π, π] (moving plates only).
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<plates_move, double, NoPhase> phase_base_{};
+  struct NoProbeMark {};
+  // Simulated time the probe has been told of (probe() brings it up to now).
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<probing, double, NoProbeMark> probe_mark_{};
   bool large_ = false;  // is_large(size()): worth prefetching neighbours
   std::int64_t events_since_rebase_ = 0;
   std::int64_t events_since_check_ = 0;  // debug builds only

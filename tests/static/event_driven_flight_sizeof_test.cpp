@@ -1,0 +1,44 @@
+// "Only the effects a scene calls for", for the event-driven engine's streaming: without
+// gravity, moving plates or a probe, the engine holds nothing for them; with each, exactly its
+// parameters and the one running value it needs.
+#include <catch2/catch.hpp>
+
+#include "granlayer/engine/event_driven.hpp"
+#include "granlayer/geometry/slab.hpp"
+
+using namespace granlayer;
+
+namespace {
+
+struct Falling : HardSpherePolicies {
+  using body_force = Gravity<double>;
+};
+struct Shaken : HardSpherePolicies {
+  using plates = VibratedPlates<double>;
+};
+struct ShakenFalling : Shaken {
+  using body_force = Gravity<double>;
+};
+using Plain = EventDrivenEngine<Slab<>>;
+using WithGravity = EventDrivenEngine<Slab<>, Falling>;
+using WithPlates = EventDrivenEngine<Slab<>, Shaken>;
+using WithBoth = EventDrivenEngine<Slab<>, ShakenFalling>;
+using Accounts = Plain::EnergyAccounts;
+
+}  // namespace
+
+TEST_CASE("an event-driven scene without gravity or moving plates stores nothing for them",
+          "[static][sizeof]") {
+  STATIC_REQUIRE(std::is_empty_v<NoGravity>);
+  STATIC_REQUIRE(std::is_empty_v<StillPlates<double>>);
+  STATIC_REQUIRE(std::is_empty_v<NoEnergyProbe>);
+  STATIC_REQUIRE_FALSE(Plain::curved_plate_times);
+  STATIC_REQUIRE_FALSE(Plain::keeps_energy_accounts);
+  // Gravity: g, and the energy accounts (the resting rule's lift is counted); padding aside,
+  // nothing more. Moving plates add their amplitude and frequency and the phase at the last
+  // rebase.
+  STATIC_REQUIRE(sizeof(WithGravity) <= sizeof(Plain) + sizeof(Gravity<double>) + sizeof(Accounts) + 8);
+  STATIC_REQUIRE(sizeof(WithPlates) <=
+                 sizeof(Plain) + sizeof(VibratedPlates<double>) + sizeof(double) + sizeof(Accounts) + 8);
+  STATIC_REQUIRE(sizeof(WithBoth) > sizeof(WithPlates));
+}
