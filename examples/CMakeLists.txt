@@ -89,6 +89,15 @@ if(GRANLAYER_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "needs a --forcing")
   set_tests_properties(runner.hard.refuses_hot_wall_without_plates PROPERTIES
     PASS_REGULAR_EXPRESSION "needs plates")
+  # The vibrated layer with hard spheres (both neighbour schemes): it runs, keeps the spheres
+  # apart and between the plates, and reports granlayer-soft's fields.
+  set(hard_vibrated --forcing vibrated --n 300 --density 0.6 --e 0.869 --e-wall 0.905
+    --settle 0.05 --time 0.05 --json)
+  add_test(NAME runner.hard.vibrated COMMAND granlayer-hard ${hard_vibrated})
+  add_test(NAME runner.hard.vibrated_cells COMMAND granlayer-hard ${hard_vibrated} --neighbors cells)
+  set_tests_properties(runner.hard.vibrated runner.hard.vibrated_cells PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"max_overlap\": 0[,.e].*\"temperature_horizontal_si\": [0-9][^,]*, .*\"power_in_per_mass\": [0-9]"
+    LABELS runner)
   set_tests_properties(runner.hard.slab runner.hard.periodic runner.hard.list
     runner.hard.refuses_bad_density
     runner.hard.refuses_unknown_flag runner.hard.global_kick runner.hard.local_kick_cells

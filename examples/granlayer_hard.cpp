@@ -5,6 +5,11 @@
 // Units: σ = m = 1, initial temperature kT = 1. Pressures are reported as P σ³ / (kT) with T the
 // granular temperature. Driving (--forcing) and dissipation (--dissipation) are compile-time
 // policies; hard_scene.hpp instantiates every combination offered and says what --kick means.
+//
+//   granlayer-hard --forcing vibrated --n 2000 --l 44 --e 0.869 --e-wall 0.905 --settle 0.5 --time 1
+//
+// runs the reference paper's vibrated layer with hard spheres: plates vibrated together under
+// gravity (--frequency, --gamma-accel, --gravity), reported in granlayer-soft's SI units.
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -28,6 +33,28 @@ using programs::above_zero_up_to;
 
 namespace {
 
+// granlayer-soft's fields of a vibrated scene (SI units; see hard_scene.hpp), each followed by
+// ", "; empty for other scenes.
+std::string vibrated_fields(const HardResults& r, const HardScene& scene) {
+  if (!scene.vibrated()) return "";
+  char text[1024];
+  std::snprintf(text, sizeof text,
+                "\"frequency\": %.10g, \"gamma_accel\": %.10g, \"amplitude\": %.10g, "
+                "\"gravity\": %.10g, \"diameter\": %.10g, \"tc\": %.10g, \"time\": %.10g, "
+                "\"temperature_horizontal_si\": %.10g, \"temperature_vertical_si\": %.10g, "
+                "\"power_in_per_mass\": %.10g, \"power_drive\": %.10g, "
+                "\"power_dissipated\": %.10g, \"power_lifted\": %.10g, \"sphere_mass\": %.10g, "
+                "\"lifted\": %lld, \"elastic_by_tc\": %lld, ",
+                *scene.frequency, *scene.gamma_accel, r.amplitude, *scene.gravity,
+                *scene.diameter, scene.tc, r.measured_time, r.temperature_horizontal_si,
+                r.temperature_vertical_si, r.power_in_per_mass, r.power_drive_per_mass * r.sphere_mass,
+                r.power_dissipated_per_mass * r.sphere_mass,
+                r.power_lifted_per_mass * r.sphere_mass, r.sphere_mass,
+                static_cast<long long>(r.counts.lifted),
+                static_cast<long long>(r.counts.elastic_by_tc));
+  return text;
+}
+
 // `record`: the JSON fields naming the library version and the effective scene.
 void print(const HardResults& r, const HardScene& scene, bool json, const std::string& record) {
   const double cps = r.collisions_per_second();
@@ -46,7 +73,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         "\"forcing\": \"%s\", \"dissipation\": \"%s\", \"kick\": %.10g, "
         "\"kicks_per_collision\": %.10g, \"power_in\": %.10g, \"power_out\": %.10g, "
         "\"momentum\": [%.10g, %.10g, %.10g], \"velocity_kurtosis_horizontal\": %.6g, "
-        "\"velocity_kurtosis_vertical\": %.6g, %s}\n",
+        "\"velocity_kurtosis_vertical\": %.6g, %s%s}\n",
         r.n, r.density, scene.geometry.c_str(), scene.height, scene.e,
         scene.e_wall.value_or(scene.e), static_cast<unsigned long long>(scene.seed),
         scene.neighbors.c_str(), scene.skin,
@@ -60,7 +87,8 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         r.psi8_error, r.samples, scene.sample_every, scene.forcing.c_str(),
         scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
-        r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical, record.c_str());
+        r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical, vibrated_fields(r, scene).c_str(),
+        record.c_str());
     return;
   }
   std::printf("N = %td, rho = %.4f (%s), e = %.3g\n", r.n, r.density, scene.geometry.c_str(), scene.e);
@@ -75,7 +103,16 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
   std::printf("P_xy/T = %.5g +- %.2g, P_N/T = %.5g (virial %.5g), Psi8 = %.4f +- %.4f\n",
               r.pressure_lateral, r.pressure_lateral_error, r.pressure_normal,
               r.pressure_normal_virial, r.psi8, r.psi8_error);
-  if (scene.forcing != "none") {
+  if (scene.vibrated()) {
+    std::printf("vibrated at %.4g Hz, Gamma %.3g (A = %.4g m), g = %.4g m/s^2: T_h = %.5g, "
+                "T_z = %.5g m^2/s^2 over %.4g s\n",
+                *scene.frequency, *scene.gamma_accel, r.amplitude, *scene.gravity,
+                r.temperature_horizontal_si, r.temperature_vertical_si, r.measured_time);
+    std::printf("power in %.5g W/kg (plates' work on the spheres), drive %.5g, dissipated %.5g, "
+                "lifted %.3g; %lld resting-rule lifts\n",
+                r.power_in_per_mass, r.power_drive_per_mass, r.power_dissipated_per_mass,
+                r.power_lifted_per_mass, static_cast<long long>(r.counts.lifted));
+  } else if (scene.forcing != "none") {
     std::printf("%s + %s, kick %.4g: power in %.6g, out %.6g; momentum (%.3g, %.3g, %.3g)\n",
                 scene.forcing.c_str(), scene.dissipation.c_str(), r.kick, r.power_in,
                 r.power_out, r.momentum.x(), r.momentum.y(), r.momentum.z());
@@ -126,9 +163,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(above_zero_up_to(1.0));
   app.add_option("--tc", scene.tc,
-                 "TC-model duration (time units); default 0 if elastic, else 1e-5")
+                 "TC-model duration (time units; vibrated: seconds, also the resting rule's "
+                 "hop, > 0); default 0 if elastic, else 1e-5 (vibrated: 1e-6)")
       ->check(programs::non_negative());
-  app.add_option("--forcing", scene.forcing, "none, global-kick, local-kick or hot-wall")
+  app.add_option("--forcing", scene.forcing,
+                 "none, global-kick, local-kick, hot-wall or vibrated (plates vibrated together "
+                 "under gravity; lengths in sigma, times in seconds)")
       ->capture_default_str()
       ->check(CLI::IsMember(programs::forcing_names));
   app.add_option("--dissipation", scene.dissipation,
@@ -149,6 +189,26 @@ int main(int argc, char** argv) {
                  "in (0, 1e6]")
       ->capture_default_str()
       ->check(above_zero_up_to(1e6));
+  app.add_option("--frequency", scene.frequency,
+                 "vibrated: plate frequency nu (Hz), (0, 1e6]; default 60")
+      ->check(above_zero_up_to(1e6));
+  app.add_option("--gamma-accel", scene.gamma_accel,
+                 "vibrated: peak plate acceleration over g, Gamma = A (2 pi nu)^2 / g, [0, 1e3]; "
+                 "default 3")
+      ->check(programs::within(0.0, 1e3));
+  app.add_option("--gravity", scene.gravity, "vibrated: g (m/s^2), (0, 1e6]; default 9.80")
+      ->check(above_zero_up_to(1e6));
+  app.add_option("--diameter", scene.diameter,
+                 "vibrated: sphere diameter sigma (m), converts g and A; (0, 1e3]; default "
+                 "1.19063e-3")
+      ->check(above_zero_up_to(1e3));
+  app.add_option("--settle", scene.settle,
+                     "vibrated: simulated seconds before measuring (instead of --equilibrate), "
+                     "[0, 1e9]")
+          ->check(programs::within(0.0, 1e9));
+  app.add_option("--time", scene.time,
+                     "vibrated: simulated seconds measured (instead of --collisions), (0, 1e9]")
+          ->check(above_zero_up_to(1e9));
   app.add_flag("--json", json, "print one JSON object");
   app.add_option("--snapshot", snapshot,
                  "write the sphere centres at the end of the run to this CSV file (x, y, z in sigma)");

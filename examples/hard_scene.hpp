@@ -10,6 +10,19 @@
 // sink (the paper's 0.1, the default). Ψ8 and the pressures are sampled at fixed time intervals
 // (`sample_every` × N sphere–sphere collisions apart, N by default, converted to time with the
 // collision rate of the equilibration); their error bars come from block averaging.
+//
+// --forcing vibrated: the plates vibrate together, z_b = A sin(2πνt), under gravity, as in the
+// soft-sphere runner. Lengths stay in σ, times are in seconds (g and A are converted with
+// --diameter, in metres), and the run is set in simulated seconds (--settle, --time) or in
+// collisions as the other scenes. The spheres start with T/m = 1e-4 m²/s² as in granlayer-soft,
+// and samples come ten per period. The outputs named as in granlayer-soft are in its SI units:
+// temperature_horizontal_si and temperature_vertical_si (time averages, m²/s²), power_in (the
+// plates' work on the spheres per second, W for spheres of 7800 kg/m³; power_in_per_mass in
+// W/kg), power_drive (the moving plates' work), power_out = power_dissipated (inelastic
+// collisions) and power_lifted (the resting rule, engine/event_driven.hpp). The other outputs
+// keep their units of σ and seconds; under gravity the vertical kinetic part of the pressure
+// tensor is that of the velocities at events, so pressure_normal_virial is approximate, while
+// pressure_normal (the plates' impulse) and pressure_lateral are exact. TC defaults to 1 µs.
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -18,6 +31,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -46,10 +60,19 @@
 namespace granlayer::programs {
 
 /// The values the scene's string fields take; the runners check their flags against these.
-inline const std::vector<std::string> forcing_names = {"none", "global-kick", "local-kick", "hot-wall"};
+inline const std::vector<std::string> forcing_names = {"none", "global-kick", "local-kick", "hot-wall",
+                                                       "vibrated"};
 inline const std::vector<std::string> dissipation_names = {"inelastic", "global-sink"};
 /// The kick's standard deviation when none is given (units: see the file comment).
 inline constexpr double default_kick = 0.1;
+/// Vibrated scenes: the defaults of granlayer-soft (the reference paper's layer).
+inline constexpr double default_frequency = 60;       // Hz
+inline constexpr double default_gamma_accel = 3;      // Γ
+inline constexpr double default_gravity = 9.80;       // m/s²
+inline constexpr double default_diameter = 1.19063e-3;  // m
+inline constexpr double vibrated_start_temperature = 1e-4;  // T/m, m²/s²
+inline constexpr double steel_density = 7800;         // kg/m³: powers in W, as granlayer-soft
+inline constexpr int samples_per_period = 10;
 
 struct HardScene {
   std::optional<long> n;
@@ -72,15 +95,33 @@ struct HardScene {
   std::optional<double> kick;  // default: default_kick
   double kicks_per_collision = 1;
   double sample_every = 1;  // collisions per sphere (× N) between samples of Ψ8 and the pressures
+  // --forcing vibrated only:
+  std::optional<double> frequency;    // ν (Hz)
+  std::optional<double> gamma_accel;  // Γ = A (2πν)² / g
+  std::optional<double> gravity;      // g (m/s²)
+  std::optional<double> diameter;     // σ (m)
+  std::optional<double> settle;       // simulated seconds before measuring, instead of --equilibrate
+  std::optional<double> time;         // simulated seconds measured, instead of --collisions
 
   [[nodiscard]] double wall_restitution() const { return e_wall.value_or(e); }
+  [[nodiscard]] bool vibrated() const { return forcing == "vibrated"; }
+  /// g in σ/s² and the plates in σ and Hz (vibrated scenes).
+  [[nodiscard]] double gravity_in_diameters() const {
+    return gravity.value_or(default_gravity) / diameter.value_or(default_diameter);
+  }
+  [[nodiscard]] VibratedPlates<double> plates_in_diameters() const {
+    return VibratedPlates<double>::from_acceleration(gamma_accel.value_or(default_gamma_accel),
+                                                     frequency.value_or(default_frequency),
+                                                     gravity_in_diameters());
+  }
 
   /// Checkpoints start with the scene: a resumed run knows what it runs.
   template <class Archive>
   void visit_state(Archive& archive) {
     archive(n, side, density, height, e, e_wall, equilibrate, collisions, equilibrate_per_sphere,
             collisions_per_sphere, seed, geometry, neighbors, skin, tc, forcing, dissipation, kick,
-            kicks_per_collision, sample_every);
+            kicks_per_collision, sample_every, frequency, gamma_accel, gravity, diameter, settle,
+            time);
   }
 };
 
@@ -107,6 +148,13 @@ struct HardResults {
   Matrix3X<double> final_positions;  // the sphere centres at the end of the run
   double side = 0, height = 0;       // the box: L and H (slab) or L and L (periodic)
   std::int64_t process_collisions = 0;  // measured by this process (a resumed run: since then)
+  // Vibrated scenes (SI units, see the file comment):
+  double temperature_horizontal_si = 0, temperature_vertical_si = 0;  // time averages, m²/s²
+  double power_in_per_mass = 0, power_drive_per_mass = 0, power_dissipated_per_mass = 0,
+         power_lifted_per_mass = 0;  // W/kg
+  double sphere_mass = 0;            // kg
+  double amplitude = 0;              // A (m)
+  double measured_time = 0;          // simulated seconds averaged over
   HardScene scene;                      // what ran (resolved; from the checkpoint if resumed)
   RunEnding ending;
 
@@ -151,6 +199,15 @@ inline std::vector<SceneEntry> scene_entries(const HardScene& s) {
       {"collisions", std::to_string(s.collisions), false},
       {"sample-every", number(s.sample_every), false}};
   if (s.kick) entries.push_back({"kick", number(*s.kick), false});
+  auto optional_number = [&](const char* key, const std::optional<double>& value) {
+    if (value) entries.push_back({key, number(*value), false});
+  };
+  optional_number("frequency", s.frequency);
+  optional_number("gamma-accel", s.gamma_accel);
+  optional_number("gravity", s.gravity);
+  optional_number("diameter", s.diameter);
+  optional_number("settle", s.settle);
+  optional_number("time", s.time);
   return entries;
 }
 
@@ -169,6 +226,14 @@ struct Measured : HardSpherePolicies {
   using forcing = Forcing;
   using dissipation = Dissipation;
   using observer = CollisionalPressure;
+};
+
+// The vibrated layer: plates vibrated together under gravity, the plates' work probed.
+template <class Neighbors>
+struct Vibrated : Measured<Neighbors, NoForcing, InelasticCollisions> {
+  using plates = VibratedPlates<double>;
+  using body_force = Gravity<double>;
+  using probe = PlateWorkTotals<double>;
 };
 
 // The kick size in velocity units: --kick for inelastic runs, --kick × √(2T₀) for the sink.
@@ -202,11 +267,15 @@ struct Measurement {
   BlockAverage psi8, lateral, normal, normal_plate, kurtosis_h, kurtosis_v;
   double injected = 0, dissipated = 0;
   std::optional<TrajectoryProgress> trajectory;  // when the run writes one
+  // Vibrated scenes: time-averaged temperatures (σ²/s²), plate work and the lift.
+  BlockAverage temperature_h, temperature_v;
+  double plate_work = 0, lifted = 0;
 
   template <class Archive>
   void visit_state(Archive& archive) {
     archive(measuring, sample_interval, e0, c0, start_time, psi8, lateral, normal, normal_plate,
-            kurtosis_h, kurtosis_v, injected, dissipated, trajectory);
+            kurtosis_h, kurtosis_v, injected, dissipated, trajectory, temperature_h,
+            temperature_v, plate_work, lifted);
   }
 };
 
@@ -215,6 +284,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
                 const CheckpointContents* resumed) {
   using Forcing = typename Policies::forcing;
   using Engine = EventDrivenEngine<G, Policies>;
+  constexpr bool vibrated = Engine::plates_move;
   const std::string kind = checkpoint_kind_prefix + state_kind<Engine>();
   std::optional<Engine> engine;
   Measurement m;
@@ -235,13 +305,22 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     Random random(scene.seed);
     const Matrix3X<double> r = lattice_placement(geometry, n, random);
     Matrix3X<double> v(3, n);
-    thermal_velocities(v, 1.0, random);
+    // Vibrated: T/m in σ²/s² from granlayer-soft's start in m²/s².
+    const double diameter_m = scene.diameter.value_or(default_diameter);
+    thermal_velocities(v, vibrated ? vibrated_start_temperature / (diameter_m * diameter_m) : 1.0,
+                       random);
     // The scene is resolved (see resolve()): counts, e_wall and tc are explicit.
-    engine.emplace(geometry, r, v,
-                   HardSphereCollision<>{.restitution = scene.e,
-                                         .wall_restitution = scene.wall_restitution()},
-                   EventDrivenOptions{.tc_duration = scene.tc, .skin = scene.skin},
-                   make_forcing<Forcing>(scene), typename Policies::dissipation{}, scene.seed);
+    const HardSphereCollision<> collision{.restitution = scene.e,
+                                          .wall_restitution = scene.wall_restitution()};
+    const EventDrivenOptions options{.tc_duration = scene.tc, .skin = scene.skin};
+    if constexpr (vibrated) {
+      engine.emplace(geometry, r, v, collision, options, NoForcing{}, InelasticCollisions{},
+                     scene.seed, scene.plates_in_diameters(),
+                     Gravity<double>{.acceleration = scene.gravity_in_diameters()});
+    } else {
+      engine.emplace(geometry, r, v, collision, options, make_forcing<Forcing>(scene),
+                     typename Policies::dissipation{}, scene.seed);
+    }
   }
 
   HardResults out;
@@ -282,7 +361,11 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   auto serve = [&]() {
     const std::int64_t collisions = engine->counts().collisions;
     if (control.progress != nullptr) {
-      if (m.measuring) {
+      if (scene.time && m.measuring) {
+        control.progress->update("measure", engine->time() - m.start_time, *scene.time);
+      } else if (scene.settle && !m.measuring) {
+        control.progress->update("settle", engine->time(), *scene.settle);
+      } else if (m.measuring) {
         control.progress->update("measure", double(collisions - m.c0), double(production));
       } else {
         control.progress->update("equilibrate", double(collisions), double(scene.equilibrate));
@@ -295,14 +378,22 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   // Equilibration in chunks of N collisions, so that interrupts and checkpoints are served.
   bool stop = false;
   while (!m.measuring) {
-    if (const std::int64_t left = scene.equilibrate - engine->counts().collisions; left > 0) {
+    // Settling in simulated seconds, or equilibrating in collisions.
+    const bool settling = scene.settle ? engine->time() < *scene.settle
+                                       : engine->counts().collisions < scene.equilibrate;
+    if (settling) {
       const std::int64_t before = engine->counts().events();
-      std::int64_t chunk = std::min<std::int64_t>(left, std::max<Index>(n, 1));
+      std::int64_t chunk = std::max<Index>(n, 1);
+      if (!scene.settle) chunk = std::min<std::int64_t>(chunk, scene.equilibrate - engine->counts().collisions);
       if (trajectory) {
         if (trajectory->due(engine->counts().collisions)) write_frame();
         chunk = std::min(chunk, trajectory->next_frame() - engine->counts().collisions);
       }
-      engine->run_collisions(chunk);
+      if (scene.settle) {
+        engine->run_until(*scene.settle, engine->counts().collisions + chunk);
+      } else {
+        engine->run_collisions(chunk);
+      }
       const bool moved = engine->counts().events() != before;
       stop = serve();
       if (stop) break;
@@ -312,6 +403,9 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     const double rate = done > 0 ? double(done) / engine->time() : 1.0;
     m.measuring = true;
     m.sample_interval = scene.sample_every * double(n) / rate;
+    if constexpr (vibrated) {
+      m.sample_interval = 1 / (samples_per_period * engine->plates().frequency);
+    }
     m.e0 = engine->kinetic_energy();
     m.c0 = done;
     m.start_time = engine->time();
@@ -319,10 +413,16 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
 
   const std::int64_t process_c0 = engine->counts().collisions;
   const auto clock_start = std::chrono::steady_clock::now();
-  while (!stop && engine->counts().collisions - m.c0 < production) {
+  auto measured_enough = [&] {
+    // A whole number of sample intervals: the last sample ends the window.
+    if (scene.time) return engine->time() - m.start_time >= *scene.time * (1 - 1e-12);
+    return engine->counts().collisions - m.c0 >= production;
+  };
+  while (!stop && !measured_enough()) {
     engine->start_measurement();
     const std::int64_t before = engine->counts().events();
-    const double sample_time = engine->time() + m.sample_interval;
+    double sample_time = engine->time() + m.sample_interval;
+    if (scene.time) sample_time = std::min(sample_time, m.start_time + *scene.time);
     // Frames at exact collision counts: stopping at one and going on changes nothing.
     while (true) {
       if (trajectory && trajectory->due(engine->counts().collisions)) write_frame();
@@ -349,6 +449,14 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     m.psi8.add(psi8.measure(engine->positions()).global);
     m.injected += engine->energy_accounts().injected;
     m.dissipated += engine->energy_accounts().dissipated;
+    if constexpr (vibrated) {
+      const Temperature temperature = granular_temperature(velocities);
+      m.temperature_h.add(temperature.horizontal);
+      m.temperature_v.add(temperature.vertical);
+      m.lifted += engine->energy_accounts().lifted;
+      const auto& probe = engine->probe();
+      m.plate_work += probe.work(0) + probe.work(1);
+    }
     stop = serve();
   }
   out.wall_seconds =
@@ -392,6 +500,23 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   out.side = geometry.lengths().x();
   out.height = geometry.lengths().z();
   out.scene = scene;
+  if constexpr (vibrated) {
+    const double d = scene.diameter.value_or(default_diameter);
+    out.sphere_mass = steel_density * std::numbers::pi * d * d * d / 6;
+    out.amplitude = engine->plates().amplitude * d;
+    out.temperature_horizontal_si = m.temperature_h.mean() * d * d;
+    out.temperature_vertical_si = m.temperature_v.mean() * d * d;
+    out.measured_time = span;
+    if (m.measuring && span > 0) {
+      out.power_in_per_mass = m.plate_work / span * d * d;
+      out.power_drive_per_mass = m.injected / span * d * d;
+      out.power_dissipated_per_mass = m.dissipated / span * d * d;
+      out.power_lifted_per_mass = m.lifted / span * d * d;
+    }
+    // power_in and power_out as granlayer-soft's: watts.
+    out.power_in = out.power_in_per_mass * out.sphere_mass;
+    out.power_out = out.power_dissipated_per_mass * out.sphere_mass;
+  }
   return out;
 }
 
@@ -409,6 +534,9 @@ HardResults dispatch_forcing(const G& geometry, Index n, const HardScene& scene,
 template <class Neighbors, class G>
 HardResults dispatch_neighbors(const G& geometry, Index n, const HardScene& scene, RunControl& control,
                                const CheckpointContents* resumed) {
+  if constexpr (PlateGeometry<G>) {
+    if (scene.vibrated()) return run<Vibrated<Neighbors>>(geometry, n, scene, control, resumed);
+  }
   if (scene.forcing == "none") return run<Measured<Neighbors, NoForcing, InelasticCollisions>>(geometry, n, scene, control, resumed);
   if (scene.dissipation == "global-sink") return dispatch_forcing<Neighbors, GlobalSink>(geometry, n, scene, control, resumed);
   return dispatch_forcing<Neighbors, InelasticCollisions>(geometry, n, scene, control, resumed);
@@ -444,6 +572,10 @@ inline void check_combination(const HardScene& scene) {
                                     ": the global sink keeps collisions elastic; allowed: --e 1 "
                                     "and --e-wall 1 with --dissipation global-sink");
     }
+  } else if (scene.vibrated() && scene.e == 1 && e_wall == 1) {
+    throw ParameterError("forcing", "--forcing vibrated with elastic collisions heats without "
+                                    "bound; give --e < 1 or --e-wall < 1 (the soft contacts of "
+                                    "the paper's layer restitute 0.869 and 0.905)");
   } else if (scene.forcing != "none" && scene.e == 1 && (e_wall == 1 || !slab)) {
     // Without plates --e-wall takes nothing away.
     throw ParameterError("forcing", "--forcing " + scene.forcing +
@@ -466,6 +598,40 @@ inline void check_combination(const HardScene& scene) {
                          "--kicks-per-collision " + detail::format_value(scene.kicks_per_collision) +
                              " with --forcing " + scene.forcing +
                              ": pair kicks come only with --forcing global-kick or local-kick");
+  }
+  const bool vibrated_only_given = scene.frequency || scene.gamma_accel || scene.gravity ||
+                                  scene.diameter || scene.settle || scene.time;
+  if (vibrated_only_given && !scene.vibrated()) {
+    throw ParameterError("forcing", "--frequency, --gamma-accel, --gravity, --diameter, --settle "
+                                    "and --time describe vibrated plates; allowed only with "
+                                    "--forcing vibrated (given: --forcing " + scene.forcing + ")");
+  }
+  if (scene.vibrated()) {
+    if (!slab) {
+      throw ParameterError("forcing", "--forcing vibrated needs plates; allowed only with "
+                                      "--geometry slab");
+    }
+    if (scene.dissipation != "inelastic") {
+      throw ParameterError("dissipation", "--forcing vibrated loses energy in its collisions; "
+                                          "allowed only with --dissipation inelastic");
+    }
+    if (scene.kick) {
+      throw ParameterError("kick", "--kick " + detail::format_value(*scene.kick) +
+                                       " with --forcing vibrated: the plates are the drive; "
+                                       "allowed only with --forcing global-kick, local-kick or "
+                                       "hot-wall");
+    }
+    if (scene.sample_every != 1) {
+      throw ParameterError("sample-every", "--sample-every with --forcing vibrated: vibrated "
+                                           "scenes sample ten times per period");
+    }
+    if (scene.settle && scene.equilibrate >= 0) {
+      throw ParameterError("settle", "give --settle (seconds) or --equilibrate (collisions), "
+                                     "not both");
+    }
+    if (scene.time && scene.collisions >= 0) {
+      throw ParameterError("time", "give --time (seconds) or --collisions, not both");
+    }
   }
   if (scene.kick && scene.forcing == "none") {
     throw ParameterError("kick", "--kick " + detail::format_value(*scene.kick) +
@@ -517,7 +683,20 @@ inline HardScene resolve(HardScene scene) {
   scene.equilibrate = scene_detail::collision_count(scene.equilibrate, scene.equilibrate_per_sphere, n);
   scene.collisions = scene_detail::collision_count(scene.collisions, scene.collisions_per_sphere, n);
   scene.e_wall = scene.wall_restitution();
+  // Vibrated scenes count in seconds: 1 µs makes 0.6 % of the paper layer's collisions elastic
+  // and costs 2 % more events in resting-rule hops (docs/crosscheck.md).
+  if (scene.tc < 0 && scene.vibrated()) scene.tc = 1e-6;
   if (scene.tc < 0) scene.tc = scene.e < 1 || *scene.e_wall < 1 ? 1e-5 : 0.0;
+  if (scene.vibrated()) {
+    scene.frequency = scene.frequency.value_or(default_frequency);
+    scene.gamma_accel = scene.gamma_accel.value_or(default_gamma_accel);
+    scene.gravity = scene.gravity.value_or(default_gravity);
+    scene.diameter = scene.diameter.value_or(default_diameter);
+    if (scene.tc == 0) {
+      throw ParameterError("tc", "--tc 0 with --forcing vibrated; allowed: (0, inf) seconds "
+                                 "(it is the resting rule's hop; default 1e-5)");
+    }
+  }
   if (scene.forcing != "none") scene.kick = scene.kick.value_or(default_kick);
   return scene;
 }
