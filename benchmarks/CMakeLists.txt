@@ -32,6 +32,7 @@ granlayer_benchmark(event_driven "SizeLadder.*/512/75$")
 granlayer_benchmark(neighbor_update "/2048$")
 granlayer_benchmark(soft_sphere "Step<Paper>/1|Forces|Rebuild|Integrator")
 granlayer_benchmark(runner "service:0/")
+granlayer_benchmark(vibrated "PlateContact")
 
 # Whole-program measurements of accuracy against cost (docs/accuracy.md, scripts/accuracy).
 # Each prints CSV; the test runs its --quick form, to catch a program that no longer runs.

@@ -332,6 +332,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     for (const SceneEntry& entry : scene_entries(scene)) {
       std::string key = entry.key;
       std::replace(key.begin(), key.end(), '-', '_');  // metadata keys are identifiers
+      if (key == "time") key = "time_measured";         // "Time" is the frame's own
       metadata.emplace_back(key, entry.value);
     }
     trajectory.emplace(control.trajectory, control.every > 0 ? control.every : std::int64_t(n),
@@ -346,6 +347,8 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     frame.set_box(geometry)
         .add_vector("velocity", engine->velocities())
         .add_scalar("psi8", magnitudes(psi8.per_particle()));
+    // The plates' offset z_b, in σ (vibrated scenes), as granlayer-soft's frames give it.
+    if constexpr (vibrated) frame.add_metadata("bottom_plate", engine->plate_offset());
     trajectory->write(frame, collisions);
   };
   auto save = [&](const std::string& path) {

@@ -810,10 +810,12 @@ class EventDrivenEngine {
     plate_contact::GapFunction bottom, lid;
     double g = 0;
     if constexpr (has_gravity) g = gravity_.acceleration;
-    double offset = 0;
+    double offset = 0, sin_phase = 0, cos_phase = 1;
     if constexpr (plates_move) {
       const double phase = plate_phase_at(clock_);
-      offset = plates_.amplitude * std::sin(phase);
+      sin_phase = std::sin(phase);
+      cos_phase = std::cos(phase);
+      offset = plates_.amplitude * sin_phase;
       bottom.q = -plates_.amplitude;
       lid.q = plates_.amplitude;
       bottom.omega = lid.omega = plates_.angular_frequency();
@@ -826,8 +828,10 @@ class EventDrivenEngine {
     lid.c0 = geometry_.z_max() + offset - z;
     lid.c1 = -vz;
     lid.c2 = g;
-    const double to_bottom = plate_contact::earliest_contact(bottom, horizon);
-    const double to_lid = plate_contact::earliest_contact(lid, std::min(horizon, to_bottom));
+    const double to_bottom =
+        plate_contact::detail::earliest_contact(bottom, horizon, sin_phase, cos_phase);
+    const double to_lid = plate_contact::detail::earliest_contact(
+        lid, std::min(horizon, to_bottom), sin_phase, cos_phase);
     plate = to_lid < to_bottom ? 1 : 0;
     return std::min(to_bottom, to_lid);
   }

@@ -73,11 +73,12 @@ inline QuadraticRoots quadratic_roots(double a, double b, double c) {
 // (g(lo) > 0 >= g(hi) when `falling`, the reverse otherwise): Newton steps kept inside the
 // bracket, bisection when a step leaves it. Converges to the last bits of t and returns the
 // bracket's far end (g <= 0 when falling): a sphere is never left short of the plate.
-template <class G, class DG>
-double monotone_root(const G& g, const DG& dg, double lo, double hi, bool falling) {
-  double t = 0.5 * (lo + hi);
+// `value_and_slope(t)` gives both at once; `t` is the first guess, inside the bracket.
+template <class G>
+double monotone_root(const G& value_and_slope, double lo, double hi, bool falling, double t) {
+  if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
   for (int iteration = 0; iteration < 200; ++iteration) {
-    const double value = g(t);
+    const auto [value, slope] = value_and_slope(t);
     if (value == 0) return t;
     if ((value > 0) == falling) {
       lo = t;
@@ -85,7 +86,6 @@ double monotone_root(const G& g, const DG& dg, double lo, double hi, bool fallin
       hi = t;
     }
     if (hi - lo <= 4 * std::numeric_limits<double>::epsilon() * std::abs(hi)) break;
-    const double slope = dg(t);
     double next = slope != 0 ? t - value / slope : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (next == t) break;
@@ -131,28 +131,50 @@ inline double search_end(const GapFunction& f, double lower_c0, double upper_c0)
 ///  - a gap that reopened by rounding only, and reaches a maximum still <= 0 (a sphere riding
 ///    on the plate), gives the time of that maximum: the engine then collides it there with
 ///    no approach speed, and its resting rule lifts it off (engine/event_driven.hpp).
-inline double earliest_contact(const GapFunction& f, double horizon = never) {
+inline double earliest_contact(const GapFunction& f, double horizon = never);
+
+namespace detail {
+
+// earliest_contact with sin φ and cos φ given: a caller asking about both plates at one phase
+// computes them once.
+inline double earliest_contact(const GapFunction& f, double horizon, double sin_phase,
+                               double cos_phase) {
   if (f.c0 <= 0) {
-    const double rate_now = f.rate(0);
-    if (rate_now < 0 || (rate_now == 0 && f.curvature(0) < 0)) return 0;
+    const double rate_now = f.c1 + f.q * f.omega * cos_phase;
+    if (rate_now < 0 || (rate_now == 0 && f.c2 - f.q * f.omega * f.omega * sin_phase < 0)) {
+      return 0;
+    }
   }
   const double amplitude = std::abs(f.q);
+  if (f.c0 > 0 && horizon < never) {
+    // Most calls ask about a horizon (the sphere's next other event) far shorter than a period.
+    // Taylor's bound on the plate term, q [sin(ωt + φ) − sin φ] >= q ω cos φ t − |q| ω² t²/2,
+    // bounds f from below by a quadratic: a gap it keeps open until the horizon is settled
+    // without the search.
+    const QuadraticRoots bound = quadratic_roots(
+        f.c0, f.c1 + f.q * f.omega * cos_phase, f.c2 - amplitude * f.omega * f.omega);
+    double closes = never;
+    for (const double r : {bound.lo, bound.hi}) {
+      if (r >= 0 && r < closes) closes = r;
+    }
+    if (closes >= horizon) return never;
+  }
   // q [sin(ωt + φ) − sin φ] lies in −q sin φ + [−|q|, |q|]: the envelopes of f are
   // c0 − q sin φ ± |q| + c1 t + ½ c2 t².
-  const double shift = -f.q * std::sin(f.phase);
+  const double shift = -f.q * sin_phase;
   const double lower_c0 = f.c0 + shift - amplitude;
   const double upper_c0 = f.c0 + shift + amplitude;
   // No root before the lower envelope first reaches 0.
   double from = 0;
   if (f.c0 > 0 && lower_c0 > 0) {
-    const detail::QuadraticRoots roots = detail::quadratic_roots(lower_c0, f.c1, f.c2);
+    const QuadraticRoots roots = quadratic_roots(lower_c0, f.c1, f.c2);
     from = never;
     for (const double r : {roots.lo, roots.hi}) {
       if (r >= 0 && r < from) from = r;
     }
     if (roots.count == 0) return never;
   }
-  const double until = std::min(horizon, detail::search_end(f, lower_c0, upper_c0));
+  const double until = std::min(horizon, search_end(f, lower_c0, upper_c0));
   if (!(from < until)) return never;
 
   // Times where f'' changes sign, as phases θ = ωt + φ: asin(s) and π − asin(s) (mod 2π).
@@ -171,40 +193,73 @@ inline double earliest_contact(const GapFunction& f, double horizon = never) {
     }
     return std::max(best, std::nextafter(t, never));
   };
-  auto gap = [&](double t) { return f(t); };
-  auto rate = [&](double t) { return f.rate(t); };
-  auto curvature = [&](double t) { return f.curvature(t); };
+  // f, f' and f'' at t from one sine and cosine of ω t (the phase's are computed once):
+  // sin(ωt + φ) − sin φ = cos φ sin x + sin φ (cos x − 1), and cos x − 1 = −sin² x / (1 + cos x)
+  // where that has no cancellation.
+  struct Point {
+    double value, rate, curvature;
+  };
+  auto at = [&](double t) {
+    const double x = f.omega * t;
+    const double sx = std::sin(x), cx = std::cos(x);
+    const double versine = cx < 0 ? cx - 1 : -sx * sx / (1 + cx);
+    const double sin_theta = sin_phase * cx + cos_phase * sx;
+    const double cos_theta = cos_phase * cx - sin_phase * sx;
+    return Point{f.c0 + t * (f.c1 + 0.5 * f.c2 * t) + f.q * (cos_phase * sx + sin_phase * versine),
+                 f.c1 + f.c2 * t + f.q * f.omega * cos_theta,
+                 f.c2 - f.q * f.omega * f.omega * sin_theta};
+  };
+  struct ValueAndSlope {
+    double value, slope;
+  };
+  auto gap_and_rate = [&](double t) {
+    const Point p = at(t);
+    return ValueAndSlope{p.value, p.rate};
+  };
+  auto rate_and_curvature = [&](double t) {
+    const Point p = at(t);
+    return ValueAndSlope{p.rate, p.curvature};
+  };
 
   // The root in [a, b], where f is monotone and f' has the sign of `slope`; or `never`.
-  auto root_in = [&](double a, double b, double slope) {
+  auto root_in = [&](double a, double fa, double b, double fb, double slope) {
     if (!(slope < 0)) return never;
     // Closing from at or past the plate: at t = 0, a sphere found there by rounding; later,
     // the rounding-level maximum of a sphere riding on the plate.
-    if (gap(a) <= 0) return a;
-    if (gap(b) > 0) return never;
-    return detail::monotone_root(gap, rate, a, b, true);
+    if (fa <= 0) return a;
+    if (fb > 0) return never;
+    // First guess where the chord crosses zero.
+    return monotone_root(gap_and_rate, a, b, true, a + (b - a) * fa / (fa - fb));
   };
 
   double a = from;
-  double rate_a = rate(a);
+  Point pa = at(a);
   while (a < until) {
     const double b = std::min(next_bend(a), until);
-    const double rate_b = rate(b);
+    const Point pb = at(b);
     // f' is monotone on [a, b]: a sign change splits it into a rising and a falling piece.
-    if (rate_a != 0 && rate_b != 0 && (rate_a < 0) != (rate_b < 0)) {
-      const double m = detail::monotone_root(rate, curvature, a, b, rate_a > 0);
-      const double first = root_in(a, m, rate_a);
+    if (pa.rate != 0 && pb.rate != 0 && (pa.rate < 0) != (pb.rate < 0)) {
+      const double m = monotone_root(rate_and_curvature, a, b, pa.rate > 0,
+                                             a + (b - a) * pa.rate / (pa.rate - pb.rate));
+      const double fm = at(m).value;
+      const double first = root_in(a, pa.value, m, fm, pa.rate);
       if (first < never) return first;
-      const double second = root_in(m, b, rate_b);
+      const double second = root_in(m, fm, b, pb.value, pb.rate);
       if (second < never) return second;
     } else {
-      const double root = root_in(a, b, rate_a != 0 ? rate_a : rate_b);
+      const double root = root_in(a, pa.value, b, pb.value, pa.rate != 0 ? pa.rate : pb.rate);
       if (root < never) return root;
     }
     a = b;
-    rate_a = rate_b;
+    pa = pb;
   }
   return never;
+}
+
+}  // namespace detail
+
+inline double earliest_contact(const GapFunction& f, double horizon) {
+  return detail::earliest_contact(f, horizon, std::sin(f.phase), std::cos(f.phase));
 }
 
 }  // namespace granlayer::plate_contact
