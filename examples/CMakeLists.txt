@@ -110,6 +110,11 @@ endif()
 if(GRANLAYER_BUILD_TESTS)
   # Checkpoint, SIGINT and resume: the resumed run ends in the uninterrupted run's state, byte
   # for byte; damaged, foreign and contradictory resumptions are refused.
+  add_test(NAME runner.hard.vibrated_resume
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/vibrated_resume
+      -P ${PROJECT_SOURCE_DIR}/tests/programs/vibrated_resume.cmake)
+  set_tests_properties(runner.hard.vibrated_resume PROPERTIES LABELS runner)
   add_test(NAME runner.hard.checkpoint_resume
     COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard> -DKIND=hard
       -DOTHER_RUNNER=$<TARGET_FILE:granlayer-soft> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/checkpoint_hard

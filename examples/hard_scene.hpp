@@ -700,7 +700,7 @@ inline HardScene resolve(HardScene scene) {
                                  "(it is the resting rule's hop; default 1e-5)");
     }
   }
-  if (scene.forcing != "none") scene.kick = scene.kick.value_or(default_kick);
+  if (scene.forcing != "none" && !scene.vibrated()) scene.kick = scene.kick.value_or(default_kick);
   return scene;
 }
 

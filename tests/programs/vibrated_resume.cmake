@@ -1,0 +1,36 @@
+# A vibrated hard-sphere run (granlayer-hard --forcing vibrated) stopped half-way and resumed for
+# the rest ends in the uninterrupted run's state and trajectory, byte for byte: the plates'
+# phase, the probe and the time-averaged temperatures are in the checkpoint. Run by ctest:
+#   cmake -DRUNNER=<granlayer-hard> -DWORK_DIR=<dir> -P vibrated_resume.cmake
+include("${CMAKE_CURRENT_LIST_DIR}/sweep_helpers.cmake")
+
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+set(w "${WORK_DIR}")
+set(scene --forcing vibrated --n 400 --density 0.6 --e 0.869 --e-wall 0.905 --settle 0.02)
+set(collisions 60000)
+
+run_command("${RUNNER}" ${scene} --collisions ${collisions} --json --quiet
+  --checkpoint "${w}/reference.ckpt" --trajectory "${w}/reference.xyz" --every 7000)
+run_command("${RUNNER}" ${scene} --collisions 30000 --json --quiet
+  --checkpoint "${w}/half.ckpt" --trajectory "${w}/halves.xyz" --every 7000 OUTPUT half_json)
+string(JSON done GET "${half_json}" collisions)
+math(EXPR rest "${collisions} - ${done}")
+run_command("${RUNNER}" --resume "${w}/half.ckpt" --collisions ${rest} --json --quiet
+  --checkpoint "${w}/resumed.ckpt" --trajectory "${w}/halves.xyz" --every 7000 OUTPUT resumed_json)
+execute_process(COMMAND "${CMAKE_COMMAND}" -E compare_files "${w}/reference.ckpt" "${w}/resumed.ckpt"
+  RESULT_VARIABLE differ)
+if(differ)
+  message(FATAL_ERROR "half a vibrated run resumed for the rest does not end in the whole run's state")
+endif()
+# The frames' headers name the run's own --collisions; everything else must agree.
+file(READ "${w}/reference.xyz" reference)
+file(READ "${w}/halves.xyz" halves)
+string(REGEX REPLACE " collisions=[0-9]+" "" reference "${reference}")
+string(REGEX REPLACE " collisions=[0-9]+" "" halves "${halves}")
+if(NOT reference STREQUAL halves)
+  message(FATAL_ERROR "half a vibrated run resumed for the rest writes another trajectory")
+endif()
+if(NOT resumed_json MATCHES "\"temperature_horizontal_si\": [0-9]")
+  message(FATAL_ERROR "the resumed vibrated run reports no temperature:\n${resumed_json}")
+endif()
