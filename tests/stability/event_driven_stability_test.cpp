@@ -241,3 +241,79 @@ TEST_CASE("2e7 elastic collisions in the slab change only what rounding explains
   // collisions at the default interval.
   stability::check_long_elastic_slab_run(20'000'000, std::int64_t(1) << 16);
 }
+
+namespace {
+
+struct SettlingLayer : HardSpherePolicies {
+  using body_force = Gravity<double>;
+};
+struct ShakenLayer : SettlingLayer {
+  using plates = VibratedPlates<double>;
+};
+
+// Runs `engine` event by event to simulated time `until`, failing as soon as it has taken more
+// than `budget` events (a stalling clock fails here rather than hanging), and checking the
+// invariants every `chunk` of time.
+template <class Engine>
+void run_within_budget(Engine& engine, double until, double chunk, std::int64_t budget) {
+  const std::int64_t start = engine.counts().events();
+  double next_check = engine.time() + chunk;
+  while (engine.time() < until) {
+    if (!engine.step()) FAIL("no event left at time " << engine.time());
+    if (engine.counts().events() - start > budget) {
+      FAIL("more than " << budget << " events before time " << until << "; stuck at "
+                        << engine.time());
+    }
+    if (engine.time() >= next_check) {
+      REQUIRE_NOTHROW(engine.check_invariants());
+      next_check += chunk;
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a strongly inelastic layer settling under gravity keeps advancing time",
+          "[event_driven][stability][gravity]") {
+  // e = e_wall = 0.5 on still plates: the layer falls, its bounces shrink geometrically, and
+  // without a cure the resting spheres would collide ever more often. The resting rule lets
+  // each resting sphere hop once per tc, and the TC model bounds the pairs' rates, so the run
+  // needs of order N / tc events per unit time once settled: the budget is ten times that.
+  const Index n = 200;
+  const Slab<> slab = square_slab_for_density<double>(n, 0.7);
+  Random random(17);
+  const Matrix3X<double> r = lattice_placement(slab, n, random);
+  Matrix3X<double> v(3, n);
+  thermal_velocities(v, 1.0, random);
+  const double tc = 1e-3;
+  EventDrivenEngine<Slab<>, SettlingLayer> engine(
+      slab, r, v, {.restitution = 0.5, .wall_restitution = 0.5}, {.tc_duration = tc}, {}, {}, 17,
+      {}, Gravity<double>{.acceleration = 1});
+  const double until = 20;
+  run_within_budget(engine, until, 1.0, std::int64_t(10 * double(n) * until / tc));
+  CHECK(granular_temperature(engine.velocities()).horizontal < 1e-3);  // settled
+  CHECK(engine.counts().lifted > 0);
+  CHECK(engine.max_overlap() < 1e-9);
+}
+
+TEST_CASE("a dense, strongly inelastic layer on vibrated plates keeps advancing time",
+          "[event_driven][stability][vibrated]") {
+  // ρ = 0.80 (87 % of the gap's close packing), e = e_wall = 0.5, plates at Γ = 2: the layer
+  // is thrown up and lands on the plate every period, crowded and cold, the case where an
+  // oscillating wall locks into inelastic collapse. Same budget as above.
+  const Index n = 200;
+  const Slab<> slab = square_slab_for_density<double>(n, 0.8);
+  Random random(19);
+  const Matrix3X<double> r = lattice_placement(slab, n, random);
+  Matrix3X<double> v(3, n);
+  thermal_velocities(v, 0.01, random);
+  const double tc = 1e-3;
+  EventDrivenEngine<Slab<>, ShakenLayer> engine(
+      slab, r, v, {.restitution = 0.5, .wall_restitution = 0.5}, {.tc_duration = tc}, {}, {}, 19,
+      VibratedPlates<double>::from_acceleration(2, 1, 1), Gravity<double>{.acceleration = 1});
+  const double until = 5;  // periods
+  run_within_budget(engine, until, 0.25, std::int64_t(10 * double(n) * until / tc));
+  CHECK(engine.counts().wall_collisions > 0);
+  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.velocities().allFinite());
+}
