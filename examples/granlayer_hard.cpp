@@ -44,14 +44,15 @@ std::string vibrated_fields(const HardResults& r, const HardScene& scene) {
                 "\"temperature_horizontal_si\": %.10g, \"temperature_vertical_si\": %.10g, "
                 "\"power_in_per_mass\": %.10g, \"power_drive\": %.10g, "
                 "\"power_dissipated\": %.10g, \"power_lifted\": %.10g, \"sphere_mass\": %.10g, "
-                "\"lifted\": %lld, \"elastic_by_tc\": %lld, ",
+                "\"lifted\": %lld, \"elastic_by_tc\": %lld, \"bin\": %.10g, "
+                "\"bins\": [%td, %td], ",
                 *scene.frequency, *scene.gamma_accel, r.amplitude, *scene.gravity,
                 *scene.diameter, scene.tc, r.measured_time, r.temperature_horizontal_si,
                 r.temperature_vertical_si, r.power_in_per_mass, r.power_drive_per_mass * r.sphere_mass,
                 r.power_dissipated_per_mass * r.sphere_mass,
                 r.power_lifted_per_mass * r.sphere_mass, r.sphere_mass,
                 static_cast<long long>(r.counts.lifted),
-                static_cast<long long>(r.counts.elastic_by_tc));
+                static_cast<long long>(r.counts.elastic_by_tc), *scene.bin, r.bins_x, r.bins_y);
   return text;
 }
 
@@ -125,6 +126,7 @@ int main(int argc, char** argv) {
   HardScene scene;
   bool json = false;
   std::string snapshot;
+  std::string fields;
   CLI::App app{"granlayer-hard: one event-driven hard-sphere scene (units: sigma = m = 1, "
                "initial kT = 1)"};
   auto* n_option = app.add_option("--n", scene.n, "number of spheres")
@@ -209,11 +211,17 @@ int main(int argc, char** argv) {
   app.add_option("--time", scene.time,
                      "vibrated: simulated seconds measured (instead of --collisions), (0, 1e9]")
           ->check(above_zero_up_to(1e9));
+  app.add_option("--bin", scene.bin, "vibrated: bin size of the --fields maps, in sigma, (0, L]; "
+                 "default 0.25")
+      ->check(above_zero_up_to(1e9));
+  app.add_option("--fields", fields,
+                 "vibrated: write the x-y maps to this CSV file, as granlayer-soft's --fields (x, y "
+                 "in m; number density 1/m^2; horizontal temperature m^2/s^2; psi8; power in W/m^2)");
   app.add_flag("--json", json, "print one JSON object");
   app.add_option("--snapshot", snapshot,
                  "write the sphere centres at the end of the run to this CSV file (x, y, z in sigma)");
   std::string scene_out;
-  programs::accept_scene_file(app, scene_out, {"--json", "--snapshot", "--checkpoint",
+  programs::accept_scene_file(app, scene_out, {"--json", "--snapshot", "--fields", "--checkpoint",
                                               "--checkpoint-every", "--resume", "--quiet",
                                               "--progress", "--trajectory", "--every"});
   programs::RunControl control;
@@ -225,7 +233,7 @@ int main(int argc, char** argv) {
        .resume_length = "--collisions then counts the collisions still to measure",
        .frame_fields = "positions, velocities, |psi8_i|",
        .every_default = "N"},
-      {"--json", "--snapshot", "--collisions"});
+      {"--json", "--snapshot", "--fields", "--collisions"});
   CLI11_PARSE(app, argc, argv);
 
   programs::InterruptCatcher interrupts;
@@ -233,6 +241,13 @@ int main(int argc, char** argv) {
     programs::finish_run_control(control, flags, "collisions");
     if (!control.resume.empty() && scene.collisions >= 0) control.further = scene.collisions;
     if (!snapshot.empty()) programs::check_writable("snapshot", snapshot);
+    if (!fields.empty()) {
+      // A resumed run's scene is the checkpoint's: whether it is vibrated shows when it runs.
+      if (control.resume.empty() && scene.forcing != "vibrated") {
+        throw ParameterError("fields", "--fields: the maps come with --forcing vibrated");
+      }
+      programs::check_writable("fields", fields);
+    }
     // Every refusal of the scene comes before anything is written.
     if (control.resume.empty()) programs::check_layered_start_of(programs::resolve(scene));
     if (!scene_out.empty()) programs::write_scene_file(app, scene_out);
@@ -240,6 +255,15 @@ int main(int argc, char** argv) {
     control.progress = &meter;
     const HardResults results = programs::run_scene(scene, control);
     if (!snapshot.empty()) programs::write_positions("snapshot", snapshot, results.final_positions);
+    if (!fields.empty()) {
+      if (results.fields.empty()) {
+        throw ParameterError("fields", "--fields: the resumed run is not vibrated; it has no maps");
+      }
+      std::vector<std::vector<double>> rows;
+      for (const auto& f : results.fields) rows.emplace_back(f.begin(), f.end());
+      programs::write_table("fields", fields, "x,y,number_density,temperature_horizontal,psi8,power_in",
+                            rows);
+    }
     // A resumed run's scene is the checkpoint's, not the command line's.
     print(results, results.scene, json,
           control.resume.empty() ? programs::scene_json_fields(app)

@@ -23,7 +23,11 @@
 // keep their units of σ and seconds; under gravity the vertical kinetic part of the pressure
 // tensor is that of the velocities at events, so pressure_normal_virial is approximate, while
 // pressure_normal (the plates' impulse) and pressure_lateral are exact. TC defaults to 1 µs.
+// The x–y maps of granlayer-soft's --fields (number density, horizontal temperature, local Ψ8
+// and the plates' power per unit area, in its SI units) are kept in bins of --bin σ; the
+// runner writes them with --fields FILE.
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -49,6 +53,8 @@
 #include <granlayer/init/velocities.hpp>
 #include <granlayer/observe/block_average.hpp>
 #include <granlayer/observe/collisional_pressure.hpp>
+#include <granlayer/observe/energy_input.hpp>
+#include <granlayer/observe/layer_fields.hpp>
 #include <granlayer/observe/psi8.hpp>
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/velocity_distribution.hpp>
@@ -102,6 +108,7 @@ struct HardScene {
   std::optional<double> diameter;     // σ (m)
   std::optional<double> settle;       // simulated seconds before measuring, instead of --equilibrate
   std::optional<double> time;         // simulated seconds measured, instead of --collisions
+  std::optional<double> bin;          // σ: the maps' bin size (default 0.25)
 
   [[nodiscard]] double wall_restitution() const { return e_wall.value_or(e); }
   [[nodiscard]] bool vibrated() const { return forcing == "vibrated"; }
@@ -121,7 +128,7 @@ struct HardScene {
     archive(n, side, density, height, e, e_wall, equilibrate, collisions, equilibrate_per_sphere,
             collisions_per_sphere, seed, geometry, neighbors, skin, tc, forcing, dissipation, kick,
             kicks_per_collision, sample_every, frequency, gamma_accel, gravity, diameter, settle,
-            time);
+            time, bin);
   }
 };
 
@@ -155,6 +162,10 @@ struct HardResults {
   double sphere_mass = 0;            // kg
   double amplitude = 0;              // A (m)
   double measured_time = 0;          // simulated seconds averaged over
+  // The maps (vibrated): per bin x, y (m), number density (1/m²), horizontal temperature
+  // (m²/s²), |mean ψ8|, the plates' power per unit area (W/m²), as granlayer-soft's --fields.
+  std::vector<std::array<double, 6>> fields;
+  Index bins_x = 0, bins_y = 0;
   HardScene scene;                      // what ran (resolved; from the checkpoint if resumed)
   RunEnding ending;
 
@@ -208,6 +219,7 @@ inline std::vector<SceneEntry> scene_entries(const HardScene& s) {
   optional_number("diameter", s.diameter);
   optional_number("settle", s.settle);
   optional_number("time", s.time);
+  optional_number("bin", s.bin);
   return entries;
 }
 
@@ -228,12 +240,12 @@ struct Measured : HardSpherePolicies {
   using observer = CollisionalPressure;
 };
 
-// The vibrated layer: plates vibrated together under gravity, the plates' work probed.
+// The vibrated layer: plates vibrated together under gravity, the plates' work mapped.
 template <class Neighbors>
 struct Vibrated : Measured<Neighbors, NoForcing, InelasticCollisions> {
   using plates = VibratedPlates<double>;
   using body_force = Gravity<double>;
-  using probe = PlateWorkTotals<double>;
+  using probe = PlateWorkMap<double>;
 };
 
 // The kick size in velocity units: --kick for inelastic runs, --kick × √(2T₀) for the sink.
@@ -270,12 +282,14 @@ struct Measurement {
   // Vibrated scenes: time-averaged temperatures (σ²/s²), plate work and the lift.
   BlockAverage temperature_h, temperature_v;
   double plate_work = 0, lifted = 0;
+  std::optional<LayerFields<double>> fields;  // the snapshots' maps
+  std::vector<double> map_work;               // per bin: both plates' work per unit area
 
   template <class Archive>
   void visit_state(Archive& archive) {
     archive(measuring, sample_interval, e0, c0, start_time, psi8, lateral, normal, normal_plate,
             kurtosis_h, kurtosis_v, injected, dissipated, trajectory, temperature_h,
-            temperature_v, plate_work, lifted);
+            temperature_v, plate_work, lifted, fields, map_work);
   }
 };
 
@@ -316,7 +330,8 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     if constexpr (vibrated) {
       engine.emplace(geometry, r, v, collision, options, NoForcing{}, InelasticCollisions{},
                      scene.seed, scene.plates_in_diameters(),
-                     Gravity<double>{.acceleration = scene.gravity_in_diameters()});
+                     Gravity<double>{.acceleration = scene.gravity_in_diameters()},
+                     PlateWorkMap<double>(XYBins<double>(geometry.lx, geometry.ly, *scene.bin)));
     } else {
       engine.emplace(geometry, r, v, collision, options, make_forcing<Forcing>(scene),
                      typename Policies::dissipation{}, scene.seed);
@@ -408,6 +423,9 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     m.sample_interval = scene.sample_every * double(n) / rate;
     if constexpr (vibrated) {
       m.sample_interval = 1 / (samples_per_period * engine->plates().frequency);
+      const XYBins<double>& bins = engine->probe().bins();
+      m.fields.emplace(bins);
+      m.map_work.assign(std::size_t(bins.count()), 0.0);
     }
     m.e0 = engine->kinetic_energy();
     m.c0 = done;
@@ -458,7 +476,13 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       m.temperature_v.add(temperature.vertical);
       m.lifted += engine->energy_accounts().lifted;
       const auto& probe = engine->probe();
-      m.plate_work += probe.work(0) + probe.work(1);
+      m.plate_work += probe.totals().work(0) + probe.totals().work(1);
+      const Matrix3X<double> positions = engine->positions();
+      psi8.measure(positions);
+      m.fields->sample(positions, velocities, psi8.per_particle());
+      for (Index bin = 0; bin < probe.bins().count(); ++bin) {
+        m.map_work[std::size_t(bin)] += probe.power_per_area(bin) * probe.totals().elapsed();
+      }
     }
     stop = serve();
   }
@@ -519,6 +543,19 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     // power_in and power_out as granlayer-soft's: watts.
     out.power_in = out.power_in_per_mass * out.sphere_mass;
     out.power_out = out.power_dissipated_per_mass * out.sphere_mass;
+    if (m.fields) {
+      const XYBins<double>& bins = m.fields->bins();
+      out.bins_x = bins.nx();
+      out.bins_y = bins.ny();
+      // σ → m: lengths × d, areas × d², speeds² × d²; work per mass and area keeps its number.
+      for (Index bin = 0; bin < bins.count(); ++bin) {
+        const Vec2<double> c = bins.center(bin);
+        const double power = span > 0 ? m.map_work[std::size_t(bin)] / span : 0.0;
+        out.fields.push_back({c.x() * d, c.y() * d, m.fields->number_density(bin) / (d * d),
+                              m.fields->temperature_horizontal(bin) * d * d, m.fields->order(bin),
+                              power * out.sphere_mass});
+      }
+    }
   }
   return out;
 }
@@ -603,10 +640,10 @@ inline void check_combination(const HardScene& scene) {
                              ": pair kicks come only with --forcing global-kick or local-kick");
   }
   const bool vibrated_only_given = scene.frequency || scene.gamma_accel || scene.gravity ||
-                                  scene.diameter || scene.settle || scene.time;
+                                  scene.diameter || scene.settle || scene.time || scene.bin;
   if (vibrated_only_given && !scene.vibrated()) {
-    throw ParameterError("forcing", "--frequency, --gamma-accel, --gravity, --diameter, --settle "
-                                    "and --time describe vibrated plates; allowed only with "
+    throw ParameterError("forcing", "--frequency, --gamma-accel, --gravity, --diameter, --settle, "
+                                    "--time and --bin describe vibrated plates; allowed only with "
                                     "--forcing vibrated (given: --forcing " + scene.forcing + ")");
   }
   if (scene.vibrated()) {
@@ -695,6 +732,12 @@ inline HardScene resolve(HardScene scene) {
     scene.gamma_accel = scene.gamma_accel.value_or(default_gamma_accel);
     scene.gravity = scene.gravity.value_or(default_gravity);
     scene.diameter = scene.diameter.value_or(default_diameter);
+    scene.bin = scene.bin.value_or(0.25);
+    if (!(*scene.bin <= side)) {
+      throw ParameterError("bin", "--bin " + detail::format_value(*scene.bin) +
+                                      " is outside (0, L] with L = " + detail::format_value(side) +
+                                      " sigma");
+    }
     if (scene.tc == 0) {
       throw ParameterError("tc", "--tc 0 with --forcing vibrated; allowed: (0, inf) seconds "
                                  "(it is the resting rule's hop; default 1e-5)");
