@@ -1,13 +1,16 @@
 // The soft-sphere engine on the paper's vibrated layer (N = 2000, L = 44σ, H = 1.75σ, 60 Hz,
 // Γ = 3, the paper's contacts, dt = t_c/50): whole steps with each optional effect on and off,
-// the force loop alone, the neighbour-list rebuilds and the kick-drift integrator. Items are
+// the force loop alone, the neighbour-list rebuilds and the kick-drift integrator, and the same
+// scene driven by random pair kicks besides (global and local). Items are
 // particle-steps, so the output reads in particle-steps per second. Each scene starts from the
 // same state, settled for 0.1 s of the full scene (a lattice melted by the plates).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "granlayer/engine/time_stepped.hpp"
+#include "granlayer/forcing/timed_kicks.hpp"
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/velocities.hpp"
 #include "granlayer/observe/energy_input.hpp"
@@ -44,6 +47,16 @@ struct WithTotals : Paper {
 };
 struct WithMap : Paper {
   using probe = PlateWorkMap<>;
+};
+// Pair kicks on top, at granlayer-soft's default rate (100 pair kicks per second per sphere: 2.8
+// per step here) but 1e-9 m/s each: the scene runs as without them (real kicks would heat it,
+// and a hotter layer rebuilds its lists more often), so the difference is what drawing and
+// giving the kicks costs.
+struct GlobalKicks : Paper {
+  using forcing = TimedKicks<GlobalKick>;
+};
+struct LocalKicks : Paper {
+  using forcing = TimedKicks<LocalKick>;
 };
 
 // The settled paper scene, computed once.
@@ -87,8 +100,15 @@ auto make_engine(TimeStepOptions<> options = {}) {
     }
   }();
   typename Policies::body_force gravity{};
+  typename Policies::forcing forcing = [] {
+    if constexpr (std::is_same_v<typename Policies::forcing, NoForcing>) {
+      return NoForcing{};
+    } else {
+      return typename Policies::forcing(TimedKickOptions{.kick = 1e-9, .rate = 100});
+    }
+  }();
   return TimeSteppedEngine<Policies>(store, paper_slab(), contacts, options, paper_plates(),
-                                     gravity, std::move(probe));
+                                     gravity, std::move(probe), std::move(forcing), 7);
 }
 
 constexpr Index steps_per_iteration = 200;
@@ -107,6 +127,8 @@ BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoRotation)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoGravityScene)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, WithTotals)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, WithMap)->Arg(1)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_TimeStepped_Step, GlobalKicks)->Arg(1)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_TimeStepped_Step, LocalKicks)->Arg(1)->UseRealTime();
 
 // Skin and near-list margin (in diameters): the neighbour trade-off of docs/performance.md.
 void BM_TimeStepped_Skin(benchmark::State& state) {

@@ -221,6 +221,14 @@ if(GRANLAYER_BUILD_TESTS)
   set_tests_properties(runner.soft.vibrated PROPERTIES PASS_REGULAR_EXPRESSION "\"power_in\": [0-9]")
   # The deepest contact of the run, in σ: the paper's scene reaches about 0.08 at the bottom
   # plate, below the default limit 0.15 (which would have stopped the run).
+  # Random pair kicks between still plates: the kicks are counted and their power reported.
+  foreach(rule global-kick local-kick)
+    add_test(NAME runner.soft.${rule} COMMAND granlayer-soft --n 200 --l 14 --time 0.02 --settle 0.01
+      --forcing ${rule} --json)
+    set_tests_properties(runner.soft.${rule} PROPERTIES
+      PASS_REGULAR_EXPRESSION "\"forcing\": \"${rule}\".*\"kicks\": [1-9][0-9]*, \"power_kicks\": [0-9]"
+      LABELS runner)
+  endforeach()
   add_test(NAME runner.soft.max_overlap COMMAND granlayer-soft ${soft_small} --json)
   set_tests_properties(runner.soft.max_overlap PROPERTIES
     PASS_REGULAR_EXPRESSION "\"overlap_limit\": 0.15, \"max_overlap\": 0\\.0[0-9]")

@@ -205,12 +205,12 @@ int main(int argc, char** argv) {
                  "1.19063e-3")
       ->check(above_zero_up_to(1e3));
   app.add_option("--settle", scene.settle,
-                     "vibrated: simulated seconds before measuring (instead of --equilibrate), "
-                     "[0, 1e9]")
-          ->check(programs::within(0.0, 1e9));
+                 "vibrated: simulated seconds before measuring (instead of --equilibrate), "
+                 "[0, 1e9]")
+      ->check(programs::within(0.0, 1e9));
   app.add_option("--time", scene.time,
-                     "vibrated: simulated seconds measured (instead of --collisions), (0, 1e9]")
-          ->check(above_zero_up_to(1e9));
+                 "vibrated: simulated seconds measured (instead of --collisions), (0, 1e9]")
+      ->check(above_zero_up_to(1e9));
   app.add_option("--bin", scene.bin, "vibrated: bin size of the --fields maps, in sigma, (0, L]; "
                  "default 0.25")
       ->check(above_zero_up_to(1e9));

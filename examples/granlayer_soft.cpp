@@ -27,7 +27,9 @@
 //   power_dissipated_pairs, power_dissipated_plates
 //                      what the dashpots dissipate in sphere–sphere and in sphere–plate
 //                      contacts (W). In a steady state power_in balances the first and
-//                      power_drive both; both balances close to O(dt).
+//                      power_drive both; both balances close to O(dt);
+//   power_kicks        with a kick forcing, what the kicks put in per second (W); in a steady
+//                      state power_kicks + power_in balances power_dissipated_pairs.
 // Also reported: max_overlap, the deepest contact (sphere–sphere or sphere–plate) of the whole
 // run, settling included, in σ. A contact deeper than --overlap-limit (σ, default 0.15) stops
 // the run with the spheres, the overlap and the time named; one deeper than 0.1 σ is reported
@@ -37,6 +39,14 @@
 //
 // Gravity 0 instantiates the NoGravity policy and an amplitude of 0 the StillPlates policy, so a
 // scene without them computes neither. Γ is relative to g, so --gravity 0 needs --amplitude.
+//
+// --forcing global-kick or local-kick drives the layer by random pair kicks instead of the
+// plates, which then stand still (their motion flags are refused): --kick-rate pair kicks per
+// second per sphere (N × that in all), each giving two spheres equal and opposite velocity
+// changes with components from N(0, kick²), kick = --kick (m/s). Local kicks draw the partner
+// among the sphere's Verlet-list neighbours, within (1 + skin) σ. On average the kicks put in
+// 3 kick² × rate per sphere per second (W/kg): power_kicks below. Gravity stays as given
+// (--gravity 0 for a kicked gas between the plates, as in the paper's event-driven runs).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -45,6 +55,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -59,10 +70,13 @@
 #include <granlayer/core/random.hpp>
 #include <granlayer/engine/time_stepped.hpp>
 #include <granlayer/forcing/gravity.hpp>
+#include <granlayer/forcing/random_kicks.hpp>
+#include <granlayer/forcing/timed_kicks.hpp>
 #include <granlayer/forcing/vibrated_plates.hpp>
 #include <granlayer/geometry/density.hpp>
 #include <granlayer/init/lattice_placement.hpp>
 #include <granlayer/init/velocities.hpp>
+#include <granlayer/neighbor/verlet_list.hpp>
 #include <granlayer/observe/energy_input.hpp>
 #include <granlayer/observe/layer_fields.hpp>
 #include <granlayer/observe/psi8.hpp>
@@ -92,6 +106,20 @@ struct Layer : SoftSpherePolicies<> {
   using plates = Plates;
   using probe = Probe;
 };
+/// The same layer between still plates, driven by pair kicks drawn by `Rule` (GlobalKick or
+/// LocalKick).
+template <class BodyForce, class Probe, class Rule>
+struct KickedLayer : Layer<BodyForce, StillPlates<>, Probe> {
+  using forcing = TimedKicks<Rule>;
+};
+
+/// --forcing's choices: the plates' vibration, or pair kicks between still plates.
+const std::vector<std::string> soft_forcing_names = {"vibrated", "global-kick", "local-kick"};
+/// The kick's standard deviation per component (m/s) and the pair kicks per second per sphere
+/// when none are given: 0.5 W/kg per sphere, which holds the paper's layer near the horizontal
+/// temperature its vibrated plates give it (about 2e-3 m²/s²).
+constexpr double default_kick = 0.04;
+constexpr double default_kick_rate = 100;
 
 /// T/m of the starting velocities (m²/s²): a slow gas the plates heat within a few periods.
 constexpr double initial_temperature = 1e-4;
@@ -107,6 +135,9 @@ struct Scene {
   double gamma_accel = 3.0;        // Γ = A (2πν)² / g
   std::optional<double> amplitude; // A (m); excludes --gamma-accel
   double gravity = 9.80;           // g (m/s²); 0: no gravity at all
+  std::string forcing = "vibrated";  // or "global-kick", "local-kick" (still plates)
+  std::optional<double> kick;        // m/s; default default_kick (kick forcings only)
+  std::optional<double> kick_rate;   // pair kicks per second per sphere; default default_kick_rate
   std::optional<double> young, gamma_n;  // default: the paper's 1e7 s⁻², 200 s⁻¹
   double gamma_s = 200;
   std::optional<double> wall_young, wall_gamma_n, wall_gamma_s;  // default: the sphere values
@@ -131,8 +162,9 @@ struct Scene {
   template <class Archive>
   void visit_state(Archive& archive) {
     bool mapped = fields.has_value();
-    archive(n, l, gap, diameter, frequency, gamma_accel, amplitude, gravity, young, gamma_n,
-            gamma_s, wall_young, wall_gamma_n, wall_gamma_s, restitution, contact_time,
+    archive(n, l, gap, diameter, frequency, gamma_accel, amplitude, gravity, forcing, kick,
+            kick_rate, young, gamma_n, gamma_s, wall_young, wall_gamma_n, wall_gamma_s,
+            restitution, contact_time,
             steps_per_contact, skin, overlap_limit, time, settle, sample_every, seed, threads,
             material_density, bin, mapped);
     if constexpr (Archive::reading) {
@@ -150,7 +182,10 @@ struct Setup {
   SpringDashpot<> contacts;
   double amplitude = 0;  // m
   double mass = 0;       // kg
+  TimedKickOptions kicks;  // with a kick forcing: m/s, pair kicks per second per sphere
 };
+
+bool kicking(const Scene& scene) { return scene.forcing != "vibrated"; }
 
 /// One bin of the --fields maps.
 struct FieldRow {
@@ -168,6 +203,8 @@ struct Results {
   double temperature_horizontal = 0, temperature_vertical = 0;
   double power_in = 0, power_in_bottom = 0, power_in_lid = 0, power_drive = 0,
          power_dissipated_pairs = 0, power_dissipated_plates = 0;  // W
+  double power_kicks = 0;  // W, with a kick forcing
+  Index kicks = 0;         // pair kicks in the averaging window
   double psi8 = 0, psi8_local = 0;
   Index bins_x = 0, bins_y = 0;
   std::vector<FieldRow> fields;
@@ -197,9 +234,42 @@ SpringDashpot<> contacts_of(const Scene& scene) {
   return law;
 }
 
+// The flags that mean nothing with the forcing chosen: the kick flags without kicks, the plates'
+// motion with them (the plates stand still). --gamma-accel and --frequency are refused when
+// they differ from their defaults, which every written scene holds.
+void check_forcing_flags(const Scene& scene) {
+  if (!kicking(scene)) {
+    for (const auto& [flag, value] : {std::pair{"kick", scene.kick},
+                                      std::pair{"kick-rate", scene.kick_rate}}) {
+      if (value) {
+        throw ParameterError("forcing", "granlayer-soft: --" + std::string(flag) + " " +
+                                            detail::format_value(*value) +
+                                            " given with --forcing vibrated; allowed only with "
+                                            "--forcing global-kick or local-kick");
+      }
+    }
+    return;
+  }
+  const Scene defaults;
+  const auto still = [&](const char* flag, const std::string& value) {
+    throw ParameterError("forcing", "granlayer-soft: --" + std::string(flag) + " " + value +
+                                        " with --forcing " + scene.forcing +
+                                        ": the kicks drive the layer and the plates stand "
+                                        "still; allowed only with --forcing vibrated");
+  };
+  if (scene.amplitude) still("amplitude", detail::format_value(*scene.amplitude));
+  if (scene.gamma_accel != defaults.gamma_accel) {
+    still("gamma-accel", detail::format_value(scene.gamma_accel));
+  }
+  if (scene.frequency != defaults.frequency) {
+    still("frequency", detail::format_value(scene.frequency));
+  }
+}
+
 // Contradictory settings are refused before anything runs.
 Setup setup_of(const Scene& scene) {
-  if (!scene.amplitude && scene.gravity == 0 && scene.gamma_accel != 0) {
+  check_forcing_flags(scene);
+  if (!kicking(scene) && !scene.amplitude && scene.gravity == 0 && scene.gamma_accel != 0) {
     throw ParameterError("gamma-accel", "granlayer-soft: --gamma-accel " +
                                             detail::format_value(scene.gamma_accel) +
                                             " is the plate acceleration in units of g and means "
@@ -220,7 +290,18 @@ Setup setup_of(const Scene& scene) {
                                 true, scene.gap, "--gap");
   programs::check_layered_start("--n, --l", setup.slab, Index(scene.n));
   setup.contacts = contacts_of(scene);
-  if (scene.amplitude) {
+  if (kicking(scene)) {
+    setup.kicks = {.kick = scene.kick.value_or(default_kick),
+                   .rate = scene.kick_rate.value_or(default_kick_rate)};
+    setup.kicks.validate();
+    // The engine's own dt: at most one pair kick per sphere and step.
+    setup.kicks.validate_step(setup.contacts.contact_time() / scene.steps_per_contact);
+    if (scene.n < 2) {
+      throw ParameterError("forcing", "granlayer-soft: --n " + std::to_string(scene.n) +
+                                          " with --forcing " + scene.forcing +
+                                          ": pair kicks need at least 2 spheres");
+    }
+  } else if (scene.amplitude) {
     setup.amplitude = *scene.amplitude;
   } else if (scene.gamma_accel > 0) {
     setup.amplitude =
@@ -229,6 +310,38 @@ Setup setup_of(const Scene& scene) {
   }
   setup.mass = scene.material_density * std::numbers::pi * sigma * sigma * sigma / 6;
   return setup;
+}
+
+// Local kicks draw partners from the Verlet list, within (1 + skin) σ: a layered start spaced
+// wider than that lists none, and the first kick would find no sphere with a partner. Refused
+// here, before anything runs, with the skin that would do.
+void check_local_kick_start(const Scene& scene, const Setup& setup) {
+  if (scene.forcing != "local-kick") return;
+  const double sigma = setup.slab.diameter;
+  Random random(scene.seed);
+  const Matrix3X<double> start = lattice_placement(setup.slab, Index(scene.n), random);
+  // Far enough to name the nearest pair, within what a cell grid of the box allows.
+  const double reach = std::min(3 * sigma, 0.5 * std::min(setup.slab.lx, setup.slab.ly));
+  VerletList<> list(setup.slab, sigma, reach - sigma);
+  list.rebuild(start);
+  double nearest = std::numeric_limits<double>::infinity();
+  list.for_each_pair(start, [&](Index, Index, const Vec3<double>& d) {
+    nearest = std::min(nearest, d.norm());
+  });
+  if (nearest < (1 + scene.skin) * sigma) return;
+  const double skin_needed = std::ceil((nearest / sigma - 1) * 100 + 1e-9) / 100;
+  const std::string remedy =
+      std::isfinite(nearest) && skin_needed <= 2
+          ? "allowed: --skin " + detail::format_value(skin_needed) +
+                " or more (the nearest are " + detail::format_value(nearest / sigma) +
+                " sigma apart), or more spheres"
+          : "allowed: more spheres";
+  throw ParameterError("forcing",
+                       "granlayer-soft: --forcing local-kick: no two spheres of the layered start "
+                       "(--n " + std::to_string(scene.n) + " in --l " +
+                           detail::format_value(scene.l) + ") are within (1 + --skin) sigma = " +
+                           detail::format_value(1 + scene.skin) +
+                           " sigma, so no sphere has a neighbour to kick; " + remedy);
 }
 
 template <class BodyForce>
@@ -246,6 +359,15 @@ Plates make_plates(const Scene& scene, const Setup& setup) {
     return {};
   } else {
     return {.amplitude = setup.amplitude, .frequency = scene.frequency};
+  }
+}
+
+template <class Forcing>
+Forcing make_forcing(const Setup& setup) {
+  if constexpr (std::is_same_v<Forcing, NoForcing>) {
+    return {};
+  } else {
+    return Forcing(setup.kicks);
   }
 }
 
@@ -282,6 +404,7 @@ struct Averages {
   Index total = 0, snapshots = 0, done = 0, k = 0, base_done = 0, base_k = 0;
   double sum_th = 0, sum_tv = 0, sum_psi8 = 0, sum_psi8_local = 0;
   Index samples = 0;
+  Index kicks_before = 0;  // pair kicks given while settling
   Matrix3X<double> middle_positions;
   double middle_time = 0;
   std::optional<LayerFields<>> fields;
@@ -290,8 +413,8 @@ struct Averages {
   template <class Archive>
   void visit_state(Archive& archive) {
     archive(averaging, settle_steps, settle_overlap, total, snapshots, done, k, base_done, base_k,
-            sum_th, sum_tv, sum_psi8, sum_psi8_local, samples, middle_positions, middle_time,
-            fields, trajectory);
+            sum_th, sum_tv, sum_psi8, sum_psi8_local, samples, kicks_before, middle_positions,
+            middle_time, fields, trajectory);
   }
 };
 
@@ -335,7 +458,8 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
         TimeStepOptions<>{.steps_per_contact = scene.steps_per_contact, .skin = scene.skin,
                           .threads = scene.threads, .overlap_limit = scene.overlap_limit},
         make_plates<typename Policies::plates>(scene, setup),
-        make_gravity<typename Policies::body_force>(scene), make_probe<Probe>(scene, setup));
+        make_gravity<typename Policies::body_force>(scene), make_probe<Probe>(scene, setup),
+        make_forcing<typename Policies::forcing>(setup), scene.seed);
   }
   // Settling and averaging go in chunks of one snapshot interval, whether a checkpoint is
   // written or not: a run that writes checkpoints ends as one that does not.
@@ -413,6 +537,7 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     a.averaging = true;
     a.settle_steps = engine->steps();
     a.settle_overlap = engine->largest_overlap().depth;
+    if constexpr (Engine::driven) a.kicks_before = engine->forcing().kicks();
     engine->reset_energy_accounts();
     const Index window = Index(std::ceil(scene.time / engine->dt() - 1e-9));
     plan_window(a, window, scene.time, scene.sample_every);
@@ -485,7 +610,9 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
         (accounts.dissipated_pair_normal + accounts.dissipated_pair_tangential) * watts;
     out.power_dissipated_plates =
         (accounts.dissipated_plate_normal + accounts.dissipated_plate_tangential) * watts;
+    if constexpr (Engine::driven) out.power_kicks = accounts.injected_by_kicks * watts;
   }
+  if constexpr (Engine::driven) out.kicks = engine->forcing().kicks() - a.kicks_before;
   if constexpr (mapping) {
     const XYBins<>& bins = engine->probe().bins();
     out.bins_x = bins.nx();
@@ -510,9 +637,26 @@ Results with_probe(const Scene& scene, const Setup& setup, programs::RunControl&
   return run<Layer<BodyForce, Plates, PlateWorkTotals<>>>(scene, setup, control, resumed);
 }
 
+template <class BodyForce, class Rule>
+Results with_kicks(const Scene& scene, const Setup& setup, programs::RunControl& control,
+                   const CheckpointContents* resumed) {
+  if (scene.fields) {
+    return run<KickedLayer<BodyForce, PlateWorkMap<>, Rule>>(scene, setup, control, resumed);
+  }
+  return run<KickedLayer<BodyForce, PlateWorkTotals<>, Rule>>(scene, setup, control, resumed);
+}
+
+// The plates vibrate, or stand still (amplitude 0, or a kick forcing, whose scenes are only
+// instantiated with still plates).
 template <class BodyForce>
 Results with_plates(const Scene& scene, const Setup& setup, programs::RunControl& control,
                     const CheckpointContents* resumed) {
+  if (scene.forcing == "global-kick") {
+    return with_kicks<BodyForce, GlobalKick>(scene, setup, control, resumed);
+  }
+  if (scene.forcing == "local-kick") {
+    return with_kicks<BodyForce, LocalKick>(scene, setup, control, resumed);
+  }
   if (setup.amplitude > 0) {
     return with_probe<BodyForce, VibratedPlates<>>(scene, setup, control, resumed);
   }
@@ -559,11 +703,19 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
   const std::string gamma_accel =
       scene.gravity > 0 ? detail::format_value(setup.amplitude * omega * omega / scene.gravity)
                         : std::string("null");
+  // The kicks' settings and what they gave, with a kick forcing only.
+  char kicks_json[256] = "";
+  if (kicking(scene)) {
+    std::snprintf(kicks_json, sizeof kicks_json,
+                  ", \"kick\": %.10g, \"kick_rate\": %.10g, \"kicks\": %td, \"power_kicks\": %.10g",
+                  setup.kicks.kick, setup.kicks.rate, r.kicks, r.power_kicks);
+  }
   if (json) {
     std::printf(
         "{\"n\": %td, \"l\": %.10g, \"gap\": %.10g, \"diameter\": %.10g, \"lx\": %.10g, "
         "\"height\": %.10g, \"density\": %.10g, \"frequency\": %.10g, \"amplitude\": %.10g, "
-        "\"gamma_accel\": %s, \"gravity\": %.10g, \"young\": %.10g, \"gamma_n\": %.10g, "
+        "\"gamma_accel\": %s, \"gravity\": %.10g, \"forcing\": \"%s\"%s, \"young\": %.10g, "
+        "\"gamma_n\": %.10g, "
         "\"gamma_s\": %.10g, \"wall_young\": %.10g, \"wall_gamma_n\": %.10g, "
         "\"wall_gamma_s\": %.10g, \"restitution\": %.10g, \"wall_restitution\": %.10g, "
         "\"contact_time\": %.10g, \"wall_contact_time\": %.10g, \"steps_per_contact\": %.10g, "
@@ -580,7 +732,8 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
         "\"psi8\": %.10g, \"psi8_local\": %.10g, "
         "\"fields\": %s, \"bin\": %.10g, \"bins\": [%td, %td], %s}\n",
         r.n, scene.l, scene.gap, scene.diameter, setup.slab.lx, setup.slab.height, density,
-        scene.frequency, setup.amplitude, gamma_accel.c_str(), scene.gravity, law.sphere.young,
+        scene.frequency, setup.amplitude, gamma_accel.c_str(), scene.gravity,
+        scene.forcing.c_str(), kicks_json, law.sphere.young,
         law.sphere.damping, law.shear, law.plate.young, law.plate.damping, law.plate_shear, e,
         e_wall, tc, tc_wall, scene.steps_per_contact, scene.skin, scene.overlap_limit,
         r.max_overlap, r.dt, scene.settle, scene.time,
@@ -596,8 +749,14 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
   }
   std::printf("N = %td spheres, L = %.4g sigma, H = %.4g sigma, sigma = %.6g m (rho = %.4f)\n",
               r.n, scene.l, scene.gap, scene.diameter, density);
-  std::printf("plates: %.4g Hz, A = %.4g m (Gamma = %s), g = %.4g m/s^2\n", scene.frequency,
-              setup.amplitude, gamma_accel.c_str(), scene.gravity);
+  if (kicking(scene)) {
+    std::printf("forcing: %s, kick = %.4g m/s, %.4g pair kicks/s per sphere (still plates), "
+                "g = %.4g m/s^2\n",
+                scene.forcing.c_str(), setup.kicks.kick, setup.kicks.rate, scene.gravity);
+  } else {
+    std::printf("plates: %.4g Hz, A = %.4g m (Gamma = %s), g = %.4g m/s^2\n", scene.frequency,
+                setup.amplitude, gamma_accel.c_str(), scene.gravity);
+  }
   std::printf("contacts: e = %.4f (wall %.4f), t_c = %.4g s (wall %.4g s); dt = %.4g s\n", e,
               e_wall, tc, tc_wall, r.dt);
   std::printf("averaged %.4g s after %.4g s: %td steps in %.3f s (%.3f M particle-steps/s, "
@@ -612,6 +771,9 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
               r.power_dissipated_pairs);
   std::printf("plate drive = %.6g W; dissipated at the plates %.6g W\n", r.power_drive,
               r.power_dissipated_plates);
+  if (kicking(scene)) {
+    std::printf("kicks: %td pair kicks put in %.6g W\n", r.kicks, r.power_kicks);
+  }
   std::printf("Psi8 = %.4f, <|psi8_i|> = %.4f\n", r.psi8, r.psi8_local);
   std::printf("deepest overlap = %.4g sigma (limit %.4g sigma)\n", r.max_overlap,
               scene.overlap_limit);
@@ -630,7 +792,7 @@ std::string flag_of(const std::string& parameter) {
       {"wall_gamma_n", "--wall-gamma-n"}, {"wall_gamma_s", "--wall-gamma-s"},
       {"restitution", "--restitution"}, {"contact_time", "--contact-time"},
       {"steps_per_contact", "--steps-per-contact"}, {"skin", "--skin"},
-      {"overlap_limit", "--overlap-limit"},
+      {"overlap_limit", "--overlap-limit"}, {"kick", "--kick"}, {"kick_rate", "--kick-rate"},
       {"threads", "--threads"}, {"bin_size", "--bin"}, {"duration", "--time"},
       {"trajectory", "--trajectory"}};
   const auto found = flags.find(parameter);
@@ -666,6 +828,19 @@ int main(int argc, char** argv) {
   amplitude_option->excludes(gamma_option);
   app.add_option("--gravity", scene.gravity, "g (m/s^2); 0: no gravity")->capture_default_str()
       ->check(within(0, 1e4));
+  app.add_option("--forcing", scene.forcing,
+                 "vibrated (the plates) or global-kick, local-kick (random pair kicks, still "
+                 "plates)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(soft_forcing_names));
+  app.add_option("--kick", scene.kick,
+                 "kick standard deviation per velocity component (m/s), kick forcings only; "
+                 "default 0.04")
+      ->check(above_zero_up_to(1e3));
+  app.add_option("--kick-rate", scene.kick_rate,
+                 "pair kicks per second per sphere (N times that in all), kick forcings only, at "
+                 "most 1/dt; default 100")
+      ->check(above_zero_up_to(1e12));
   auto* young_option = app.add_option("--young", scene.young,
                                       "sphere-sphere stiffness Y per unit mass (1/s^2); "
                                       "default 1e7")
@@ -751,6 +926,14 @@ int main(int argc, char** argv) {
        .every_default = "1 (every snapshot)"},
       {"--json", "--fields", "--positions", "--time"});
   CLI11_PARSE(app, argc, argv);
+  // The effective scene names what the forcing uses, defaults included: the kick and its rate
+  // with kicks; the plates' motion without (with kicks it would be refused if it moved).
+  if (kicking(scene)) {
+    app.get_option("--kick")->default_str(programs::scene_detail::shortest(default_kick));
+    app.get_option("--kick-rate")->default_str(programs::scene_detail::shortest(default_kick_rate));
+    app.get_option("--gamma-accel")->default_str("");
+    app.get_option("--frequency")->default_str("");
+  }
 
   programs::InterruptCatcher interrupts;
   try {
@@ -776,6 +959,7 @@ int main(int argc, char** argv) {
       scene = stored;
     }
     const Setup setup = setup_of(scene);
+    if (!resumed) check_local_kick_start(scene, setup);
     if (scene.fields) programs::check_writable("fields", *scene.fields);
     if (scene.positions) programs::check_writable("positions", *scene.positions);
     if (!scene_out.empty()) programs::write_scene_file(app, scene_out);

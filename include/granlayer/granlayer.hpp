@@ -43,6 +43,7 @@
 #include "granlayer/forcing/hot_wall.hpp"
 #include "granlayer/forcing/none.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
+#include "granlayer/forcing/timed_kicks.hpp"
 #include "granlayer/forcing/vibrated_plates.hpp"
 
 #include "granlayer/dissipation/concepts.hpp"
@@ -54,6 +55,7 @@
 #include "granlayer/engine/event_queue.hpp"
 #include "granlayer/engine/free_flight.hpp"
 #include "granlayer/engine/neighbor_scheme.hpp"
+#include "granlayer/engine/plate_contact_time.hpp"
 #include "granlayer/engine/shell_lists.hpp"
 #include "granlayer/engine/time_stepped.hpp"
 

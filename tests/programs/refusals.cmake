@@ -128,8 +128,39 @@ refusal(hard_sink_inelastic_wall HARD "--e 1, --e-wall 0\\.9: the global sink ke
   ${hd} --e-wall 0.9 --forcing global-kick --dissipation global-sink)
 refusal(hard_hot_wall_periodic HARD "--forcing hot-wall needs plates; allowed only with --geometry slab"
   ${h} --density 0.5 --geometry periodic --e 0.9 --forcing hot-wall)
-refusal(hard_forcing_unknown HARD "--forcing: [^\n]*sideways[^\n]*none,global-kick,local-kick,hot-wall"
+refusal(hard_forcing_unknown HARD "--forcing: [^\n]*sideways[^\n]*none,global-kick,local-kick,hot-wall,vibrated"
   ${hd} --forcing sideways)
+# Vibrated plates: a small vibrated scene asking for every output, the maps included.
+set(hv --n 300 --density 0.6 --json --write-scene s.toml --checkpoint c.ckpt --snapshot p.csv
+  --fields f.csv --forcing vibrated --e 0.9)
+refusal(hard_vibrated_elastic HARD "--forcing vibrated with elastic collisions heats without bound"
+  ${h} --density 0.6 --forcing vibrated)
+refusal(hard_vibrated_periodic HARD "--forcing vibrated needs plates; allowed only with --geometry slab"
+  ${h} --density 0.5 --geometry periodic --e 0.9 --forcing vibrated)
+refusal(hard_vibrated_sink HARD "--forcing vibrated loses energy in its collisions; allowed only with --dissipation inelastic"
+  ${h} --density 0.6 --forcing vibrated --dissipation global-sink)
+refusal(hard_vibrated_kick HARD "--kick 0\\.1 with --forcing vibrated: the plates are the drive" ${hv} --kick 0.1)
+refusal(hard_vibrated_sample_every HARD "--sample-every with --forcing vibrated" ${hv} --sample-every 2)
+refusal(hard_vibrated_tc_zero HARD "--tc 0 with --forcing vibrated; allowed: \\(0, inf\\)" ${hv} --tc 0)
+refusal(hard_frequency_without_vibrated HARD
+  "--frequency, --gamma-accel, --gravity, --diameter, --settle, --time and --bin describe vibrated plates; allowed only with --forcing vibrated"
+  ${hd} --frequency 50)
+refusal(hard_fields_without_vibrated HARD "--fields: the maps come with --forcing vibrated"
+  ${hd} --fields f.csv)
+refusal(hard_frequency_zero HARD "--frequency: value 0 is outside \\(0, 1000000\\]" ${hv} --frequency 0)
+refusal(hard_gamma_accel_negative HARD "--gamma-accel: value -1 is outside \\[0, 1000\\]"
+  ${hv} --gamma-accel -1)
+refusal(hard_gravity_zero HARD "--gravity: value 0 is outside \\(0, 1000000\\]" ${hv} --gravity 0)
+refusal(hard_diameter_nan HARD "--diameter: value nan is outside \\(0, 1000\\]" ${hv} --diameter nan)
+refusal(hard_settle_negative HARD "--settle: value -1 is outside \\[0, 1000000000\\]" ${hv} --settle -1)
+refusal(hard_time_inf HARD "--time: value inf is outside \\(0, 1000000000\\]" ${hv} --time inf)
+refusal(hard_settle_and_equilibrate HARD "give --settle \\(seconds\\) or --equilibrate \\(collisions\\), not both"
+  ${hv} --settle 0.1 --equilibrate 10)
+refusal(hard_time_and_collisions HARD "give --time \\(seconds\\) or --collisions, not both"
+  ${hv} --time 0.1 --collisions 10)
+refusal(hard_bin_above_side HARD "--bin 1000 is outside \\(0, L\\] with L = 16\\.9"
+  ${hv} --bin 1000)
+refusal(hard_bin_zero HARD "--bin: value 0 is outside \\(0, 1000000000\\]" ${hv} --bin 0)
 refusal(hard_dissipation_unknown HARD "--dissipation: [^\n]*friction[^\n]*inelastic,global-sink"
   ${hd} --dissipation friction)
 refusal(hard_geometry_unknown HARD "--geometry: [^\n]*box[^\n]*slab,periodic" ${hd} --geometry box)
@@ -256,6 +287,36 @@ refusal(soft_resume_other_runner SOFT "not written by granlayer-soft"
   --resume "${inputs}/hard.ckpt" --json --checkpoint c.ckpt)
 refusal(soft_fields_directory SOFT "--fields: [^\n]*inputs is a directory"
   --n 150 --l 16 --time 0.02 --settle 0.01 --json --fields "${inputs}")
+refusal(soft_forcing_unknown SOFT "--forcing: shaken not in \\{vibrated,global-kick,local-kick\\}"
+  ${s} --forcing shaken)
+refusal(soft_kick_with_vibrated SOFT
+  "--kick 0\\.02 given with --forcing vibrated; allowed only with --forcing global-kick or local-kick"
+  ${s} --kick 0.02)
+refusal(soft_kick_rate_with_vibrated SOFT "--kick-rate 50 given with --forcing vibrated; allowed only"
+  ${s} --forcing vibrated --kick-rate 50)
+refusal(soft_kick_zero SOFT "--kick: value 0 is outside \\(0, 1000\\]" ${s} --forcing global-kick --kick 0)
+refusal(soft_kick_nan SOFT "--kick: value nan is outside \\(0, 1000\\]" ${s} --forcing local-kick --kick nan)
+refusal(soft_kick_rate_zero SOFT "--kick-rate: value 0 is outside \\(0, 1e\\+12\\]"
+  ${s} --forcing global-kick --kick-rate 0)
+refusal(soft_kick_rate_inf SOFT "--kick-rate: value inf is outside \\(0, 1e\\+12\\]"
+  ${s} --forcing global-kick --kick-rate inf)
+refusal(soft_kick_rate_above_one_per_step SOFT
+  "--kick-rate: [^\n]*'kick_rate' = 1000000 gives 14\\.06[0-9]* pair kicks per sphere per time step[^\n]*allowed: \\(0, 1/dt\\] = \\(0, 71105\\.0[0-9]*\\]"
+  ${s} --forcing global-kick --kick-rate 1e6)
+refusal(soft_amplitude_with_kicks SOFT
+  "--amplitude 0\\.0001 with --forcing global-kick: the kicks drive the layer and the plates stand still; allowed only with --forcing vibrated"
+  ${s} --forcing global-kick --amplitude 1e-4)
+refusal(soft_gamma_accel_with_kicks SOFT "--gamma-accel 2 with --forcing local-kick: [^\n]*plates stand still"
+  --n 300 --l 16 ${st} --forcing local-kick --gamma-accel 2)
+refusal(soft_frequency_with_kicks SOFT "--frequency 50 with --forcing global-kick: [^\n]*plates stand still"
+  ${s} --forcing global-kick --frequency 50)
+refusal(soft_kicks_one_sphere SOFT "--n 1 with --forcing global-kick: pair kicks need at least 2 spheres"
+  --n 1 --l 16 ${st} --forcing global-kick)
+refusal(soft_local_kicks_spaced_start SOFT
+  "--forcing local-kick: no two spheres of the layered start \\(--n 150 in --l 16\\) are within \\(1 \\+ --skin\\) sigma = 1\\.3 sigma[^\n]*allowed: --skin 0\\.47 or more"
+  ${s} --forcing local-kick)
+refusal(soft_resume_with_kick SOFT "--resume excludes --kick|--kick excludes --resume"
+  --resume "${inputs}/soft.ckpt" --kick 0.1 --json --checkpoint c.ckpt)
 refusal(soft_unknown_flag SOFT "frobnicate" ${s} --frobnicate)
 
 # granlayer-sweep: one point of 300 spheres if a refusal fails to happen.

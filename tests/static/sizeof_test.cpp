@@ -12,6 +12,7 @@
 #include "granlayer/engine/time_stepped.hpp"
 #include "granlayer/forcing/none.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
+#include "granlayer/forcing/timed_kicks.hpp"
 #include "granlayer/geometry/slab.hpp"
 #include "granlayer/observe/collisional_pressure.hpp"
 #include "granlayer/store/particle_store.hpp"
@@ -130,4 +131,42 @@ TEST_CASE("a soft scene stores only the effects it calls for", "[static][sizeof]
   // An active probe adds its own state and the energy accounts.
   STATIC_REQUIRE(sizeof(Probed) ==
                  sizeof(Vibrated) + sizeof(PlateWorkTotals<>) + sizeof(SoftEnergyAccounts<double>));
+}
+
+namespace {
+template <class Rule>
+struct StillSmoothKicked : StillSmooth {
+  using forcing = TimedKicks<Rule>;
+};
+struct StillSmoothKickedProbed : StillSmoothKicked<GlobalKick> {
+  using probe = PlateWorkTotals<>;
+};
+struct StillSmoothProbed : StillSmooth {
+  using probe = PlateWorkTotals<>;
+};
+}  // namespace
+
+TEST_CASE("a soft scene without a forcing holds no forcing state and no generator",
+          "[static][sizeof]") {
+  using Plain = TimeSteppedEngine<StillSmooth>;
+  using Global = TimeSteppedEngine<StillSmoothKicked<GlobalKick>>;
+  using Local = TimeSteppedEngine<StillSmoothKicked<LocalKick>>;
+  STATIC_REQUIRE(std::is_empty_v<NoForcing>);
+  STATIC_REQUIRE(!Plain::driven && !Plain::lists_partners);
+  STATIC_REQUIRE(Global::driven && !Global::lists_partners);
+  STATIC_REQUIRE(Local::driven && Local::lists_partners);
+  // A forcing adds its own state and the generator it draws from; local kicks also the table
+  // of each sphere's list partners. Were NoForcing or the absent generator to take a byte in
+  // the plain engine, these would be off by its padding.
+  STATIC_REQUIRE(sizeof(Global) == sizeof(Plain) + sizeof(TimedKicks<GlobalKick>) + sizeof(Random));
+  STATIC_REQUIRE(sizeof(Local) == sizeof(Plain) + sizeof(TimedKicks<LocalKick>) + sizeof(Random) +
+                                      sizeof(detail::ListPartners));
+  // The accounts of a kicked scene hold one sum more: what the kicks put in.
+  using Probed = TimeSteppedEngine<StillSmoothProbed>;
+  using KickedProbed = TimeSteppedEngine<StillSmoothKickedProbed>;
+  STATIC_REQUIRE(std::is_same_v<Probed::EnergyAccounts, SoftEnergyAccounts<double>>);
+  STATIC_REQUIRE(sizeof(KickedSoftEnergyAccounts<double>) ==
+                 sizeof(SoftEnergyAccounts<double>) + sizeof(double));
+  STATIC_REQUIRE(sizeof(KickedProbed) == sizeof(Probed) + sizeof(TimedKicks<GlobalKick>) +
+                                             sizeof(Random) + sizeof(double));
 }

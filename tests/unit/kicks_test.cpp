@@ -11,34 +11,17 @@
 #include "granlayer/forcing/concepts.hpp"
 #include "granlayer/forcing/hot_wall.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
+#include "support/kick_recorder.hpp"
+#include "support/refusal.hpp"
 
 using namespace granlayer;
 
 namespace {
 
-// n spheres on a ring: the neighbours of a are a − 1 and a + 1.
-class Recorder {
- public:
-  using scalar_type = double;
-  explicit Recorder(Index n) : n_(n), random_(99) {}
-  [[nodiscard]] Index size() const { return n_; }
-  [[nodiscard]] Vec3<double> velocity(Index) const { return Vec3<double>::Zero(); }
-  void kick(Index i, const Vec3<double>& dv) { kicks.push_back({i, dv}); }
-  Random& random() { return random_; }
-  template <class F>
-  void for_each_neighbour(Index a, F&& f) const {
-    f((a + n_ - 1) % n_);
-    f((a + 1) % n_);
-  }
-  struct Kick {
-    Index who;
-    Vec3<double> dv;
-  };
-  std::vector<Kick> kicks;
-
- private:
-  Index n_;
-  Random random_;
+// The ring of spheres the kick rules act on (support/kick_recorder.hpp), its generator
+// seeded with 99.
+struct Recorder : testing::KickRecorder {
+  explicit Recorder(Index n) : KickRecorder(n, 99) {}
 };
 
 static_assert(KickContext<Recorder>);
@@ -106,14 +89,7 @@ TEST_CASE("the hot wall returns each kick to the next sphere at a plate", "[kick
 }
 
 TEST_CASE("bad kick settings are refused naming the parameter", "[kicks][errors]") {
-  auto names = [](auto make, const char* parameter) {
-    try {
-      make();
-      FAIL("accepted");
-    } catch (const ParameterError& e) {
-      CHECK(e.parameter() == parameter);
-    }
-  };
+  auto names = [](auto make, const char* parameter) { testing::check_refused_naming(make, parameter); };
   names([] { GlobalKick(KickOptions{.kick = 0}); }, "kick");
   names([] { LocalKick(KickOptions{.kick = -1}); }, "kick");
   names([] { GlobalKick(KickOptions{.per_collision = 0}); }, "kicks_per_collision");

@@ -1,12 +1,14 @@
 // Checkpoint and restart of the soft-sphere engine: a run of 2K steps and a run of K,
 // checkpoint, restart and K end in the same state bit for bit, with the plates vibrating (the
-// restart lands mid-period), spin, gravity and the energy map's sums.
+// restart lands mid-period), spin, gravity and the energy map's sums, and with pair kicks
+// (their credit, count and random generator).
 #include <catch2/catch.hpp>
 
 #include <string>
 
 #include "granlayer/checkpoint/checkpoint.hpp"
 #include "granlayer/engine/time_stepped.hpp"
+#include "granlayer/forcing/timed_kicks.hpp"
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/velocities.hpp"
 #include "granlayer/observe/energy_input.hpp"
@@ -27,6 +29,14 @@ struct Mapped : SoftSpherePolicies<> {
 struct SmoothTotals : granlayer::testing::SmoothFree {
   using probe = PlateWorkTotals<>;
 };
+template <class Rule>
+struct KickedTotals : SmoothTotals {
+  using forcing = TimedKicks<Rule>;
+};
+// Rough spheres, vibrated plates and gravity kicked too, without a probe.
+struct KickedPaper : SoftSpherePolicies<> {
+  using forcing = TimedKicks<LocalKick>;
+};
 
 constexpr double sigma = 1.19063e-3;  // m, the paper's spheres
 const Slab<> slab{.lx = 12 * sigma, .ly = 12 * sigma, .height = 1.75 * sigma, .diameter = sigma};
@@ -42,6 +52,8 @@ void check_restart_is_exact(Engine straight, const std::string& name) {
   straight.run(half);
   straight.run(half);
   interrupted.run(half);
+  Index kicks_at_save = 0;
+  if constexpr (Engine::driven) kicks_at_save = interrupted.forcing().kicks();
   const auto file = scratch_file("soft_" + name);
   save_checkpoint(file, interrupted);
   Engine resumed = load_checkpoint<Engine>(file);
@@ -57,7 +69,19 @@ void check_restart_is_exact(Engine straight, const std::string& name) {
   if constexpr (Engine::probing) {
     CHECK(resumed.energy_accounts().plate_work[0] == straight.energy_accounts().plate_work[0]);
   }
+  if constexpr (Engine::driven) {
+    // Kicks came on both sides of the restart, drawn from the restored generator.
+    CHECK(kicks_at_save > 0);
+    CHECK(resumed.forcing().kicks() > kicks_at_save);
+    CHECK(resumed.forcing().kicks() == straight.forcing().kicks());
+    CHECK(resumed.forcing().credit() == straight.forcing().credit());
+    if constexpr (Engine::probing) {
+      CHECK(resumed.energy_accounts().injected_by_kicks ==
+            straight.energy_accounts().injected_by_kicks);
+    }
+  }
   std::filesystem::remove(file);
+  (void)kicks_at_save;
 }
 
 }  // namespace
@@ -81,6 +105,51 @@ TEST_CASE("a restarted soft-sphere run continues bit for bit", "[checkpoint]") {
     TimeSteppedEngine<SmoothTotals> engine(store, slab, {.sphere = paper.sphere, .plate = paper.plate});
     check_restart_is_exact(engine, "smooth");
   }
+  // 200 spheres (ρ = 0.79): the lattice start lists neighbours for the local kicks.
+  const auto kicked_store = [&](auto store) {
+    store.positions() = lattice_placement(slab, 200, random);
+    thermal_velocities(store.velocities(), 1e-4, random);
+    return store;
+  };
+  // About 0.6 pair kicks per step.
+  const TimedKickOptions kicks{.kick = 0.01, .rate = 600};
+  SECTION("smooth spheres with global kicks and plate work totals") {
+    const SpringDashpot<> paper = SpringDashpot<>::paper();
+    TimeSteppedEngine<KickedTotals<GlobalKick>> engine(
+        kicked_store(SoftSphereStore<>(200)), slab, {.sphere = paper.sphere, .plate = paper.plate},
+        {}, {}, {}, {}, TimedKicks<GlobalKick>(kicks), 9);
+    check_restart_is_exact(engine, "global_kicks");
+  }
+  SECTION("smooth spheres with local kicks and plate work totals") {
+    const SpringDashpot<> paper = SpringDashpot<>::paper();
+    TimeSteppedEngine<KickedTotals<LocalKick>> engine(
+        kicked_store(SoftSphereStore<>(200)), slab, {.sphere = paper.sphere, .plate = paper.plate},
+        {}, {}, {}, {}, TimedKicks<LocalKick>(kicks), 9);
+    check_restart_is_exact(engine, "local_kicks");
+  }
+  SECTION("vibrated rough spheres with gravity and local kicks") {
+    TimeSteppedEngine<KickedPaper> engine(
+        kicked_store(RoughSphereStore<>(200)), slab, SpringDashpot<>::paper(), {},
+        VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {}, {},
+        TimedKicks<LocalKick>(kicks), 9);
+    check_restart_is_exact(engine, "vibrated_kicks");
+  }
+}
+
+TEST_CASE("the same seed gives the same kicks, another seed others", "[checkpoint]") {
+  Random random(5);
+  SoftSphereStore<> store(200);
+  store.positions() = lattice_placement(slab, 200, random);
+  const SpringDashpot<> paper = SpringDashpot<>::paper();
+  const auto run = [&](std::uint64_t seed) {
+    TimeSteppedEngine<KickedTotals<GlobalKick>> engine(
+        store, slab, {.sphere = paper.sphere, .plate = paper.plate}, {}, {}, {}, {},
+        TimedKicks<GlobalKick>(TimedKickOptions{.kick = 0.01, .rate = 600}), seed);
+    engine.run(200);
+    return engine;
+  };
+  CHECK(same_state(run(4), run(4)));
+  CHECK_FALSE(same_state(run(4), run(5)));
 }
 
 TEST_CASE("a soft-sphere checkpoint is not read as another composition", "[checkpoint]") {
@@ -93,6 +162,9 @@ TEST_CASE("a soft-sphere checkpoint is not read as another composition", "[check
   const auto file = scratch_file("soft_kind");
   save_checkpoint(file, engine);
   CHECK_THROWS_WITH(load_checkpoint<TimeSteppedEngine<SoftSpherePolicies<>>>(file),
+                    Catch::Contains("holds a state of"));
+  // Nor a kicked scene as the same scene without kicks.
+  CHECK_THROWS_WITH(load_checkpoint<TimeSteppedEngine<KickedPaper>>(file),
                     Catch::Contains("holds a state of"));
   std::filesystem::remove(file);
 }

@@ -9,14 +9,26 @@
 ///  - a contact law: `SpringDashpot` (normal + viscous shear) or `SmoothSpringDashpot`;
 ///  - a plate motion: `VibratedPlates` or `StillPlates`;
 ///  - a body force: `Gravity` or `NoGravity`;
-///  - an energy probe: `NoEnergyProbe`, `PlateWorkTotals` or `PlateWorkMap`.
-/// What a scene leaves out is neither stored nor computed (`if constexpr` throughout).
+///  - an energy probe: `NoEnergyProbe`, `PlateWorkTotals` or `PlateWorkMap`;
+///  - a forcing in the bulk: `NoForcing`, or pair kicks at a rate per unit time,
+///    `TimedKicks<GlobalKick>` or `TimedKicks<LocalKick>` (forcing/timed_kicks.hpp).
+/// What a scene leaves out is neither stored nor computed (`if constexpr` throughout): without a
+/// forcing the engine holds no random generator either.
 ///
 /// One step of length dt (velocity Verlet, as LAMMPS's nve/sphere):
-///   v += a dt/2, ω += α dt/2, r += v dt;  forces at the new positions with the half-step
-///   velocities in the dashpots;  v += a dt/2, ω += α dt/2.
+///   v += a dt/2, ω += α dt/2, r += v dt;  the forcing's pair kicks, v += Δv;  forces at the
+///   new positions with the half-step velocities in the dashpots;  v += a dt/2, ω += α dt/2.
 /// The dashpots see velocities half a step old, which makes dissipation first-order accurate in
 /// dt while the elastic part stays second order; docs/accuracy.md shows both orders.
+///
+/// Where the pair kicks go: they are impulses at t + dt, the time the drift has brought the
+/// positions to, given before the forces there are computed. An impulse at t + dt leaves
+/// r(t + dt) as it is and adds Δv to v(t + dt) = v(t + dt/2) + a dt/2, so adding Δv to the
+/// half-step velocity is the same; and the half-step velocity is what the array holds at that
+/// point whether `run` fused the half kicks around it or not, so the kicks need no pass of their
+/// own and `run(k)` stays one fused loop. The dashpots at t + dt see the kicked velocity. What a
+/// kick puts in, Δv·v + |Δv|²/2 with that v, closes the energy accounts exactly with the forces'
+/// work, which is F·v dt on the velocities the forces saw.
 
 #include <algorithm>
 #include <array>
@@ -25,6 +37,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #if defined(_OPENMP)
@@ -36,9 +49,13 @@
 #include "granlayer/collision/spring_dashpot.hpp"
 #include "granlayer/core/config.hpp"
 #include "granlayer/core/error.hpp"
+#include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/engine/detail/soft_contacts.hpp"
+#include "granlayer/forcing/detail/list_partners.hpp"
 #include "granlayer/forcing/gravity.hpp"
+#include "granlayer/forcing/none.hpp"
+#include "granlayer/forcing/timed_kicks.hpp"
 #include "granlayer/forcing/vibrated_plates.hpp"
 #include "granlayer/geometry/slab.hpp"
 #include "granlayer/neighbor/verlet_list.hpp"
@@ -112,13 +129,40 @@ struct SoftEnergyAccounts {
   }
 };
 
+/// The same, for a scene with a forcing: what its kicks put in besides.
+template <class S>
+struct KickedSoftEnergyAccounts : SoftEnergyAccounts<S> {
+  /// Σ (Δv·v + |Δv|²/2) over the kicked spheres: what the pair kicks put in (file comment).
+  S injected_by_kicks = S(0);
+
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    SoftEnergyAccounts<S>::visit_state(archive);
+    archive(injected_by_kicks);
+  }
+};
+
 namespace detail {
 struct NoAccounts {};
+/// In place of a random generator when nothing draws from one.
+struct NoRandom {};
+/// A policy set's `forcing`; NoForcing for one that names none (written before the slot was).
+template <class Policies>
+struct forcing_of {
+  using type = NoForcing;
+};
+template <class Policies>
+  requires requires { typename Policies::forcing; }
+struct forcing_of<Policies> {
+  using type = typename Policies::forcing;
+};
 }  // namespace detail
 
 /// The parts of a time-stepped scene. The defaults are the paper's vibrated layer: rough
-/// rotating spheres, plates vibrated sinusoidally, gravity, no energy probe. A scene changes
-/// only what differs: `struct Probed : SoftSpherePolicies<> { using probe = PlateWorkMap<>; };`.
+/// rotating spheres, plates vibrated sinusoidally, gravity, no energy probe, no forcing beyond
+/// the plates. A scene changes only what differs:
+/// `struct Probed : SoftSpherePolicies<> { using probe = PlateWorkMap<>; };`.
 template <class S = double>
 struct SoftSpherePolicies {
   using store = RoughSphereStore<S>;  ///< RoughSphereStore (spin) or SoftSphereStore (none)
@@ -126,6 +170,9 @@ struct SoftSpherePolicies {
   using plates = VibratedPlates<S>;   ///< VibratedPlates or StillPlates
   using body_force = Gravity<S>;      ///< Gravity or NoGravity
   using probe = NoEnergyProbe;        ///< NoEnergyProbe, PlateWorkTotals or PlateWorkMap
+  /// NoForcing, TimedKicks<GlobalKick> or TimedKicks<LocalKick>: kicks applied once per step
+  /// (see the file comment). A forcing with local kicks draws partners from the Verlet list.
+  using forcing = NoForcing;
 };
 
 /// Soft spheres between two plates, composed from `Policies` (see SoftSpherePolicies); the file
@@ -138,6 +185,7 @@ class TimeSteppedEngine {
   using Plates = typename Policies::plates;
   using BodyForce = typename Policies::body_force;
   using Probe = typename Policies::probe;
+  using Forcing = typename detail::forcing_of<Policies>::type;
   using scalar_type = typename Store::scalar_type;
   using S = scalar_type;
 
@@ -146,6 +194,14 @@ class TimeSteppedEngine {
   static constexpr bool has_gravity = BodyForce::acts;
   static constexpr bool plates_move = Plates::moves;
   static constexpr bool probing = Probe::active;
+  /// A forcing beyond the plates: it gets a random generator, and energy accounts a line for it.
+  static constexpr bool driven = !std::is_same_v<Forcing, NoForcing>;
+  /// The forcing draws partners among neighbours (local kicks): the engine keeps each sphere's
+  /// Verlet-list partners for it.
+  static constexpr bool lists_partners = requires { requires Forcing::draws_neighbours; };
+  /// What energy_accounts() returns: with a forcing, what its kicks put in too.
+  using EnergyAccounts =
+      std::conditional_t<driven, KickedSoftEnergyAccounts<S>, SoftEnergyAccounts<S>>;
 
   static_assert(MovingParticles<Store> && Store::template has<field::Force>,
                 "TimeSteppedEngine: the store needs positions, velocities and forces");
@@ -154,14 +210,25 @@ class TimeSteppedEngine {
   static_assert(!rotates || shears,
                 "TimeSteppedEngine: smooth contacts exert no torque; use a store without spin");
 
-  /// Sets up the scene and computes the forces of the starting state. Throws ParameterError
-  /// for a parameter out of range (a time step above the stability limit included), for a
-  /// sphere outside the plates and for a contact deeper than `options.overlap_limit`.
+  /// Sets up the scene and computes the forces of the starting state. `seed` seeds the
+  /// forcing's random generator (a scene without a forcing has none and ignores it). Throws
+  /// ParameterError for a parameter out of range (a time step above the stability limit and a
+  /// kick rate above one pair kick per sphere and step included), for a sphere outside the
+  /// plates and for a contact deeper than `options.overlap_limit`.
   TimeSteppedEngine(Store particles, const Slab<S>& slab, Contact contacts,
                     TimeStepOptions<S> options = {}, Plates plates = {}, BodyForce gravity = {},
-                    Probe probe = {})
+                    Probe probe = {}, Forcing forcing = {}, std::uint64_t seed = 1)
       : TimeSteppedEngine(Restoring{}, std::move(particles), slab, contacts, options, plates,
-                          gravity, std::move(probe)) {
+                          gravity, std::move(probe), std::move(forcing)) {
+    if constexpr (driven) {
+      random_.reseed(seed, 0);
+      if constexpr (requires(ForcingView view) { forcing_.begin(view); }) {
+        ForcingView view(*this);
+        forcing_.begin(view);
+      }
+    } else {
+      (void)seed;
+    }
     check_inside_plates();
     rebuild_list();
     particles_.forces().setZero(3, particles_.size());
@@ -171,10 +238,11 @@ class TimeSteppedEngine {
   }
 
   /// Archives the whole state (checkpoint/state_archive.hpp): the scene, the spheres with their
-  /// forces, the neighbour lists, the probe's sums, the clock. restore() of it continues the run
-  /// bit for bit, as if it had never stopped (on as many threads as it ran on).
+  /// forces, the neighbour lists, the probe's sums, the forcing's credit and generator, the
+  /// clock. restore() of it continues the run bit for bit, as if it had never stopped (on as
+  /// many threads as it ran on).
   void save(StateWriter& writer) const {
-    writer(particles_, slab_, contacts_, options_, plates_, gravity_, probe_);
+    writer(particles_, slab_, contacts_, options_, plates_, gravity_, probe_, forcing_);
     const_cast<TimeSteppedEngine&>(*this).visit_progress(writer);
   }
 
@@ -188,9 +256,10 @@ class TimeSteppedEngine {
     Plates plates;
     BodyForce gravity;
     Probe probe;
-    reader(particles, slab, contacts, options, plates, gravity, probe);
+    Forcing forcing;
+    reader(particles, slab, contacts, options, plates, gravity, probe, forcing);
     TimeSteppedEngine engine(Restoring{}, std::move(particles), slab, contacts, options, plates,
-                             gravity, std::move(probe));
+                             gravity, std::move(probe), std::move(forcing));
     engine.visit_progress(reader);
     engine.check_restored();
     return engine;
@@ -201,7 +270,8 @@ class TimeSteppedEngine {
   // The scene checked and set up, the scratch sized; no force computed yet. The public
   // constructor goes on from here with the starting state, restore() with the saved one.
   TimeSteppedEngine(Restoring, Store particles, const Slab<S>& slab, Contact contacts,
-                    TimeStepOptions<S> options, Plates plates, BodyForce gravity, Probe probe)
+                    TimeStepOptions<S> options, Plates plates, BodyForce gravity, Probe probe,
+                    Forcing forcing)
       : particles_(std::move(particles)),
         slab_(validated(slab)),
         contacts_(contacts),
@@ -213,7 +283,8 @@ class TimeSteppedEngine {
         // The near list's grid is built even when the list is off; sized by what it would hold.
         near_(slab_, slab_.diameter,
               std::min(options_.near_margin, options_.skin) * slab_.diameter),
-        use_near_(options_.near_margin > 0 && options_.near_margin < options_.skin) {
+        use_near_(options_.near_margin > 0 && options_.near_margin < options_.skin),
+        forcing_(std::move(forcing)) {
     contacts_.validate();
     plates_.validate();
     gravity_.validate();
@@ -235,7 +306,7 @@ class TimeSteppedEngine {
   template <class Archive>
   void visit_progress(Archive& archive) {
     archive(list_, near_, accounts_, deepest_, time_, steps_, refreshes_, moved_beyond_skin_,
-            moved_beyond_margin_);
+            moved_beyond_margin_, random_);
   }
 
   // A checksum-valid file of another program version could still disagree with itself.
@@ -265,6 +336,11 @@ class TimeSteppedEngine {
     for (Index k = 0; k < count; ++k) {
       time_ = S(steps_ + 1) * dt_;  // a product, not a running sum: no drift over 10^9 steps
       refresh_lists();
+      if constexpr (driven) {
+        // Between the drift and the forces: impulses at time_ (see the file comment).
+        ForcingView view(*this);
+        forcing_.apply(view, double(time_), double(dt_));
+      }
       if (k + 1 < count) {
         force_pass<probing, kick_and_drift>();
       } else {
@@ -319,9 +395,11 @@ class TimeSteppedEngine {
   [[nodiscard]] const ListRefreshes& list_refreshes() const { return refreshes_; }
   [[nodiscard]] Probe& probe() requires probing { return probe_; }
   [[nodiscard]] const Probe& probe() const requires probing { return probe_; }
-  [[nodiscard]] const SoftEnergyAccounts<S>& energy_accounts() const requires probing {
+  [[nodiscard]] const EnergyAccounts& energy_accounts() const requires probing {
     return accounts_;
   }
+  /// The forcing, with its options and what it has given so far.
+  [[nodiscard]] const Forcing& forcing() const requires driven { return forcing_; }
   /// Starts a new averaging window: the probe, the accounts and the largest overlap restart.
   void reset_energy_accounts() requires probing {
     accounts_ = {};
@@ -380,6 +458,42 @@ class TimeSteppedEngine {
   }
 
  private:
+  /// The engine's view for its forcing (a KickContext, forcing/concepts.hpp), between the drift
+  /// and the forces of a step. Velocities and kicks are the half-step ones the step holds then
+  /// (see the file comment).
+  class ForcingView {
+   public:
+    using scalar_type = double;
+    explicit ForcingView(TimeSteppedEngine& engine) : engine_(engine) {}
+    [[nodiscard]] Index size() const { return engine_.particles_.size(); }
+    [[nodiscard]] double dt() const { return double(engine_.dt_); }
+    [[nodiscard]] Vec3<double> velocity(Index i) const {
+      return engine_.particles_.velocities().col(i).template cast<double>();
+    }
+    /// v_i += dv, and its energy into the accounts.
+    void kick(Index i, const Vec3<double>& dv) { engine_.apply_impulse(i, dv); }
+    Random& random() { return engine_.random_; }
+    /// Calls f(j) for each sphere j the Verlet list pairs with i: those within (1 + skin) σ
+    /// when the list was last built, every sphere touching i among them.
+    template <class F>
+    void for_each_neighbour(Index i, F&& f) {
+      const VerletList<S>& list = engine_.list_;
+      engine_.partners_.update(size(), list.firsts(), list.seconds(), list.builds());
+      engine_.partners_.for_each(i, f);
+    }
+
+   private:
+    TimeSteppedEngine& engine_;
+  };
+
+  void apply_impulse(Index i, const Vec3<double>& dv_in) {
+    auto v = particles_.velocities().col(i);
+    const Vec3<S> dv = dv_in.template cast<S>();
+    // Δ(|v|²/2) written so that no large |v|² cancels.
+    if constexpr (probing) accounts_.injected_by_kicks += dv.dot(v) + dv.squaredNorm() / 2;
+    v += dv;
+  }
+
   static constexpr int no_kick = 0;
   static constexpr int half_kick = 1;
   static constexpr int kick_and_drift = 2;
@@ -1161,9 +1275,14 @@ class TimeSteppedEngine {
   VerletList<S> list_;  // pairs within (1 + skin) σ, built from cells
   VerletList<S> near_;  // pairs within (1 + near_margin) σ, built from list_
   bool use_near_;
-  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<probing, SoftEnergyAccounts<S>,
-                                                 detail::NoAccounts>
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<probing, EnergyAccounts, detail::NoAccounts>
       accounts_{};
+  GRANLAYER_NO_UNIQUE_ADDRESS Forcing forcing_;
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<driven, Random, detail::NoRandom> random_;
+  // Scratch of local kicks, derived from list_ (not saved).
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<lists_partners, detail::ListPartners,
+                                                 detail::NoPartners>
+      partners_;
   std::vector<ForceBuffer> buffers_;
   std::vector<SphereTally> tallies_;
   std::vector<std::int32_t> touching_;  // scratch: the listed pairs in contact this step

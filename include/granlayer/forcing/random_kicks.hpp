@@ -6,6 +6,10 @@
 /// kicks pick the pair anywhere; local kicks pick a sphere anywhere and its partner among its
 /// neighbours. Total momentum is conserved exactly (to rounding), and only the two kicked
 /// spheres' events are re-predicted.
+///
+/// These are the event-driven engine's forcings. The time-stepped engine gives the same kicks
+/// at a rate per unit time instead: TimedKicks<GlobalKick> and TimedKicks<LocalKick>
+/// (forcing/timed_kicks.hpp), which draw their pairs through kick_one_pair below.
 
 #include <cmath>
 #include <cstdint>
@@ -79,7 +83,7 @@ class PairKicking {
     ctx.kick(b, -dv);
   }
 
-  /// A uniformly random sphere other than i and j (needs at least three spheres).
+  /// A uniformly random sphere other than i and j (−1: no sphere; there must be one left).
   template <class Context>
   static Index other_than(Context& ctx, Index i, Index j) {
     const auto n = static_cast<std::uint64_t>(ctx.size());
@@ -111,12 +115,17 @@ class GlobalKick : public detail::PairKicking {
 
   template <class Context>
   void after_pair_collision(Context& ctx, Index i, Index j) {
-    for (int k = due(); k > 0; --k) {
-      const Index a = other_than(ctx, i, j);
-      Index b = a;
-      while (b == a) b = other_than(ctx, i, j);
-      kick_pair(ctx, a, b);
-    }
+    for (int k = due(); k > 0; --k) kick_one_pair(ctx, i, j);
+  }
+
+  /// One pair kick, to two spheres drawn uniformly among those other than i and j (−1: none
+  /// left out). The time-stepped engine's TimedKicks calls it with none left out.
+  template <class Context>
+  void kick_one_pair(Context& ctx, Index i = -1, Index j = -1) {
+    const Index a = other_than(ctx, i, j);
+    Index b = a;
+    while (b == a) b = other_than(ctx, i, j);
+    kick_pair(ctx, a, b);
   }
 };
 
@@ -128,27 +137,36 @@ class LocalKick : public detail::PairKicking {
   LocalKick() : PairKicking(KickOptions{}) {}
   explicit LocalKick(KickOptions options) : PairKicking(options) {}
 
+  /// Partners come from the context's `for_each_neighbour`.
+  static constexpr bool draws_neighbours = true;
+
   template <class Context>
   void after_pair_collision(Context& ctx, Index i, Index j) {
-    for (int k = due(); k > 0; --k) {
-      // A sphere with no neighbour other than i and j is redrawn. Only a very dilute gas has
-      // many such spheres; one with none at all is refused rather than looped over forever.
-      for (int attempt = 0;; ++attempt) {
-        if (attempt == max_attempts) {
-          throw RuntimeError("granlayer: local kicks found no sphere with a neighbour in " +
-                             std::to_string(max_attempts) + " draws; the gas is too dilute "
-                             "for local kicking");
-        }
-        const Index a = other_than(ctx, i, j);
-        near_.clear();
-        ctx.for_each_neighbour(a, [&](Index b) {
-          if (b != i && b != j) near_.push_back(b);
-        });
-        if (near_.empty()) continue;
-        const Index b = near_[ctx.random().below(near_.size())];
-        kick_pair(ctx, a, b);
-        break;
+    for (int k = due(); k > 0; --k) kick_one_pair(ctx, i, j);
+  }
+
+  /// One pair kick: a sphere drawn uniformly among those other than i and j (−1: none left
+  /// out), its partner uniformly among its neighbours other than i and j. The time-stepped
+  /// engine's TimedKicks calls it with none left out.
+  template <class Context>
+  void kick_one_pair(Context& ctx, Index i = -1, Index j = -1) {
+    // A sphere with no neighbour other than i and j is redrawn. Only a very dilute gas has
+    // many such spheres; one with none at all is refused rather than looped over forever.
+    for (int attempt = 0;; ++attempt) {
+      if (attempt == max_attempts) {
+        throw RuntimeError("granlayer: local kicks found no sphere with a neighbour in " +
+                           std::to_string(max_attempts) + " draws; the gas is too dilute "
+                           "for local kicking");
       }
+      const Index a = other_than(ctx, i, j);
+      near_.clear();
+      ctx.for_each_neighbour(a, [&](Index b) {
+        if (b != i && b != j) near_.push_back(b);
+      });
+      if (near_.empty()) continue;
+      const Index b = near_[ctx.random().below(near_.size())];
+      kick_pair(ctx, a, b);
+      return;
     }
   }
 
