@@ -56,6 +56,15 @@ std::string vibrated_fields(const HardResults& r, const HardScene& scene) {
   return text;
 }
 
+// The virial's P_zz as JSON: null under gravity, where the pressure observer takes v_z as
+// constant between a sphere's events (the lateral pressure and the plates' one stay exact).
+std::string normal_virial(const HardResults& r, const HardScene& scene) {
+  if (scene.vibrated()) return "null";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", r.pressure_normal_virial);
+  return text;
+}
+
 // `record`: the JSON fields naming the library version and the effective scene.
 void print(const HardResults& r, const HardScene& scene, bool json, const std::string& record) {
   const double cps = r.collisions_per_second();
@@ -69,7 +78,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         "\"temperature\": %.10g, \"temperature_horizontal\": %.10g, "
         "\"temperature_vertical\": %.10g, \"pressure_lateral\": %.10g, "
         "\"pressure_lateral_error\": %.6g, \"pressure_normal\": %.10g, "
-        "\"pressure_normal_virial\": %.10g, \"psi8\": %.10g, \"psi8_error\": %.6g, "
+        "\"pressure_normal_virial\": %s, \"psi8\": %.10g, \"psi8_error\": %.6g, "
         "\"samples\": %td, \"sample_every\": %.6g, "
         "\"forcing\": \"%s\", \"dissipation\": \"%s\", \"kick\": %.10g, "
         "\"kicks_per_collision\": %.10g, \"power_in\": %.10g, \"power_out\": %.10g, "
@@ -84,7 +93,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         static_cast<long long>(r.counts.wall_collisions), static_cast<long long>(r.counts.events()),
         r.sim_time, r.wall_seconds, cps, r.energy_drift, r.max_overlap, r.temperature.total,
         r.temperature.horizontal, r.temperature.vertical, r.pressure_lateral,
-        r.pressure_lateral_error, r.pressure_normal, r.pressure_normal_virial, r.psi8,
+        r.pressure_lateral_error, r.pressure_normal, normal_virial(r, scene).c_str(), r.psi8,
         r.psi8_error, r.samples, scene.sample_every, scene.forcing.c_str(),
         scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
@@ -101,9 +110,9 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
               r.energy_drift, r.max_overlap);
   std::printf("velocity kurtosis: horizontal %.4g, vertical %.4g (Maxwellian: 3)\n",
               r.kurtosis_horizontal, r.kurtosis_vertical);
-  std::printf("P_xy/T = %.5g +- %.2g, P_N/T = %.5g (virial %.5g), Psi8 = %.4f +- %.4f\n",
+  std::printf("P_xy/T = %.5g +- %.2g, P_N/T = %.5g (virial %s), Psi8 = %.4f +- %.4f\n",
               r.pressure_lateral, r.pressure_lateral_error, r.pressure_normal,
-              r.pressure_normal_virial, r.psi8, r.psi8_error);
+              normal_virial(r, scene).c_str(), r.psi8, r.psi8_error);
   if (scene.vibrated()) {
     std::printf("vibrated at %.4g Hz, Gamma %.3g (A = %.4g m), g = %.4g m/s^2: T_h = %.5g, "
                 "T_z = %.5g m^2/s^2 over %.4g s\n",

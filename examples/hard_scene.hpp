@@ -20,8 +20,8 @@
 // plates' work on the spheres per second, W for spheres of 7800 kg/m³; power_in_per_mass in
 // W/kg), power_drive (the moving plates' work), power_out = power_dissipated (inelastic
 // collisions) and power_lifted (the resting rule, engine/event_driven.hpp). The other outputs
-// keep their units of σ and seconds; under gravity the vertical kinetic part of the pressure
-// tensor is that of the velocities at events, so pressure_normal_virial is approximate, while
+// keep their units of σ and seconds; under gravity the pressure observer takes each v_z as
+// constant between the sphere's events, so pressure_normal_virial is not reported (null), while
 // pressure_normal (the plates' impulse) and pressure_lateral are exact. TC defaults to 1 µs.
 // The x–y maps of granlayer-soft's --fields (number density, horizontal temperature, local Ψ8
 // and the plates' power per unit area, in its SI units) are kept in bins of --bin σ; the
