@@ -12,6 +12,7 @@ granlayer_example(granlayer-demo 01_place_and_measure.cpp)
 granlayer_example(granlayer-tutorial-02 02_soft_time_step.cpp --quick)
 granlayer_example(granlayer-tutorial-03 03_compose_event_driven.cpp --quick)
 granlayer_example(granlayer-tutorial-04 04_compose_soft.cpp --quick)
+granlayer_example(granlayer-tutorial-05 05_vibrated_event_driven.cpp --quick)
 
 # Runners: command-line programs installed with the library. Their options are parsed by CLI11
 # (Debian libcli11-dev), which only the runners need.
