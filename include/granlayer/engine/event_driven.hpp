@@ -759,11 +759,7 @@ class EventDrivenEngine {
     const Vec3<double> n = rij.normalized();
     const Vec3<double> vij = a.v - b.v;
     Vec3<double> dv;
-    // last_collision_ is in internal time, which runs `scale()` times faster than real time.
-    const double tc_internal = options_.tc_duration * scale();
-    const bool tc_elastic = options_.tc_duration > 0 &&
-                            (clock_ - last_collision_[std::size_t(i)] < tc_internal ||
-                             clock_ - last_collision_[std::size_t(j)] < tc_internal);
+    const bool tc_elastic = within_tc(i) || within_tc(j);
     if (Dissipation::elastic_collisions || tc_elastic) {
       dv = -n.dot(vij) * n;
       if (tc_elastic) ++counts_.elastic_by_tc;
@@ -867,7 +863,7 @@ class EventDrivenEngine {
     const double normal = plate == 0 ? 1.0 : -1.0;
     const Vec3<double> before = s.v;
     const double approach = (before.z() - plate_speed) * normal;  // < 0 when closing
-    const bool tc_elastic = clock_ - last_collision_[std::size_t(i)] < options_.tc_duration;
+    const bool tc_elastic = within_tc(i);
     double rebound = 0;  // the relative normal speed after the collision, >= 0
     if (Dissipation::elastic_collisions || tc_elastic) {
       rebound = -approach;
@@ -884,29 +880,11 @@ class EventDrivenEngine {
       ++counts_.lifted;
     }
     s.v.z() = plate_speed + normal * rebound;
-    last_collision_[std::size_t(i)] = clock_;
-    if constexpr (Observer::active) {
-      observer_.velocity_changed(time(), before, s.v);
-      observer_.plate_collided(plate, s.v.z() - before.z());
-    }
     // Kinetic energy change = plate's work on the moving plate − loss in its frame + lift.
     accounts_.injected += plate_speed * (s.v.z() - before.z());
     accounts_.dissipated += 0.5 * (approach * approach - restituted * restituted);
     accounts_.lifted += 0.5 * (rebound * rebound - restituted * restituted);
-    if constexpr (probing) {
-      probe_.add_plate_work(s.r, plate, 0.5 * (s.v.squaredNorm() - before.squaredNorm()));
-    }
-    ++s.counter;
-    s.last_partner = -1;
-    ++counts_.wall_collisions;
-    if constexpr (!std::is_same_v<Forcing, NoForcing>) {
-      deferred_ = {i, no_particle};  // predicted below
-      View view(*this);
-      forcing_.after_wall_collision(view, i, plate);
-      dissipation_.after_energy_input(view);
-      deferred_ = {no_particle, no_particle};
-    }
-    predict(i);
+    finish_plate_collision(i, plate, before);
   }
 
   void hit_plate_now(Index i, int plate)
@@ -920,21 +898,35 @@ class EventDrivenEngine {
     const Vec3<double> before = s.v;
     // Plate collisions take part in the TC model: without them a sphere pressed between a plate
     // and its neighbours collapses, its collisions crowding towards a time the clock never passes.
-    const bool tc_elastic = options_.tc_duration > 0 &&
-                            clock_ - last_collision_[std::size_t(i)] < options_.tc_duration * scale();
-    if (Dissipation::elastic_collisions || tc_elastic) {
+    if (Dissipation::elastic_collisions || within_tc(i)) {
       s.v.z() = -s.v.z();
     } else {
       s.v += collision_.wall_velocity_change(normal, s.v);
     }
+    if constexpr (keeps_energy_accounts) {
+      const double f = scale();
+      accounts_.dissipated += 0.5 * f * f * (before.squaredNorm() - s.v.squaredNorm());
+    }
+    finish_plate_collision(i, plate, before);
+  }
+
+  // Did sphere i collide less than tc_duration ago? (The TC model; last_collision_ is in
+  // internal time, which runs `scale()` times faster than real time.)
+  [[nodiscard]] bool within_tc(Index i) const {
+    return options_.tc_duration > 0 &&
+           clock_ - last_collision_[std::size_t(i)] < options_.tc_duration * scale();
+  }
+
+  // What every plate collision ends with, still or moving plate alike, once sphere i's velocity
+  // has changed from `before` (stored units): the observer and the probe told, the sphere's
+  // bookkeeping, the forcing's hook, and its next event.
+  void finish_plate_collision(Index i, int plate, const Vec3<double>& before) {
+    Sphere& s = sphere(i);
     last_collision_[std::size_t(i)] = clock_;
     const double f = scale();
     if constexpr (Observer::active) {
       observer_.velocity_changed(time(), before * f, s.v * f);
       observer_.plate_collided(plate, (s.v.z() - before.z()) * f);
-    }
-    if constexpr (keeps_energy_accounts) {
-      accounts_.dissipated += 0.5 * f * f * (before.squaredNorm() - s.v.squaredNorm());
     }
     if constexpr (probing) {
       probe_.add_plate_work(s.r, plate, 0.5 * f * f * (s.v.squaredNorm() - before.squaredNorm()));
