@@ -9,9 +9,8 @@
 
 #include "granlayer/engine/event_driven.hpp"
 #include "granlayer/geometry/density.hpp"
-#include "granlayer/init/lattice_placement.hpp"
-#include "granlayer/init/velocities.hpp"
 #include "support/engine_state.hpp"
+#include "support/event_driven_start.hpp"
 
 using namespace granlayer;
 using Catch::Matchers::WithinAbs;
@@ -67,21 +66,6 @@ Matrix3X<double> separate_columns(const Vec3<double>& heights_and_one_more, doub
   return r;
 }
 
-template <class Policies>
-EventDrivenEngine<Slab<>, Policies> gas(const Slab<>& slab, Index n, std::uint64_t seed,
-                                        HardSphereCollision<> rule, EventDrivenOptions options,
-                                        VibratedPlates<double> plates, double g) {
-  Random random(seed);
-  const Matrix3X<double> r = lattice_placement(slab, n, random);
-  Matrix3X<double> v(3, n);
-  thermal_velocities(v, 1.0, random);
-  typename Policies::plates plate_policy{};
-  if constexpr (Policies::plates::moves) plate_policy = plates;
-  typename Policies::body_force gravity{};
-  if constexpr (Policies::body_force::acts) gravity.acceleration = g;
-  return EventDrivenEngine<Slab<>, Policies>(slab, r, v, rule, options, {}, {}, seed,
-                                             plate_policy, gravity);
-}
 
 }  // namespace
 
@@ -124,8 +108,9 @@ TEST_CASE("an elastic gas under gravity conserves energy and balances its weight
   // an identity that any error in the flights or the collision times breaks.
   const Index n = 500;
   const Slab<> slab = square_slab_for_density<double>(n, 0.6);
-  auto engine = gas<FallingCounted>(slab, n, 5, {.restitution = 1, .wall_restitution = 1},
-                                    {.tc_duration = 1e-9}, {}, 0.8);
+  auto engine = testing::thermal_start<FallingCounted>(
+      slab, n, 5, {.restitution = 1, .wall_restitution = 1}, {.tc_duration = 1e-9}, 1.0, {},
+      Gravity<double>{.acceleration = 0.8});
   const double e0 = engine.kinetic_energy() + engine.potential_energy();
   const Vec3<double> p0 = engine.momentum();
   engine.run_collisions(200000);
@@ -216,8 +201,9 @@ TEST_CASE("vibrated plates: the energy budget closes, and the probe records the 
   const VibratedPlates<double> plates = VibratedPlates<double>::from_acceleration(3, 0.5, g);
   for (const double e : {1.0, 0.85}) {
     CAPTURE(e);
-    auto engine = gas<ShakenProbed>(slab, n, 11, {.restitution = e, .wall_restitution = 0.8},
-                                    {.tc_duration = 1e-4}, plates, g);
+    auto engine = testing::thermal_start<ShakenProbed>(
+        slab, n, 11, {.restitution = e, .wall_restitution = 0.8}, {.tc_duration = 1e-4}, 1.0,
+        plates, Gravity<double>{.acceleration = g});
     engine.start_measurement();
     const double e0 = engine.kinetic_energy() + engine.potential_energy();
     engine.run_until(20.0);
@@ -246,8 +232,9 @@ TEST_CASE("vibrated plates without gravity drive a layer whose momentum balance 
   const Index n = 300;
   const Slab<> slab = square_slab_for_density<double>(n, 0.6);
   VibratedPlates<double> plates{.amplitude = 0.05, .frequency = 0.7};
-  auto engine = gas<ShakenNoGravity>(slab, n, 3, {.restitution = 0.9, .wall_restitution = 0.9},
-                                     {.tc_duration = 1e-4}, plates, 0);
+  auto engine = testing::thermal_start<ShakenNoGravity>(
+      slab, n, 3, {.restitution = 0.9, .wall_restitution = 0.9}, {.tc_duration = 1e-4}, 1.0,
+      plates);
   const double e0 = engine.kinetic_energy();
   engine.run_until(30.0);
   const auto accounts = engine.energy_accounts();
@@ -264,14 +251,10 @@ TEST_CASE("a vibrated layer with a probe map restarts from a checkpoint bit for 
   const Slab<> slab = square_slab_for_density<double>(n, 0.6);
   const VibratedPlates<double> plates = VibratedPlates<double>::from_acceleration(3, 0.5, 1);
   auto make = [&] {
-    Random random(8);
-    const Matrix3X<double> r = lattice_placement(slab, n, random);
-    Matrix3X<double> v(3, n);
-    thermal_velocities(v, 1.0, random);
-    return EventDrivenEngine<Slab<>, ShakenMapped>(
-        slab, r, v, {.restitution = 0.9, .wall_restitution = 0.8}, {.tc_duration = 1e-4,
-                                                                    .rebase_interval = 1000},
-        {}, {}, 8, plates, Gravity<double>{.acceleration = 1},
+    return testing::thermal_start<ShakenMapped>(
+        slab, n, 8, {.restitution = 0.9, .wall_restitution = 0.8},
+        {.tc_duration = 1e-4, .rebase_interval = 1000}, 1.0, plates,
+        Gravity<double>{.acceleration = 1},
         PlateWorkMap<double>(XYBins<double>(slab.lx, slab.ly, 0.4)));
   };
   auto straight = make();

@@ -281,14 +281,10 @@ TEST_CASE("a strongly inelastic layer settling under gravity keeps advancing tim
   // needs of order N / tc events per unit time once settled: the budget is ten times that.
   const Index n = 200;
   const Slab<> slab = square_slab_for_density<double>(n, 0.7);
-  Random random(17);
-  const Matrix3X<double> r = lattice_placement(slab, n, random);
-  Matrix3X<double> v(3, n);
-  thermal_velocities(v, 1.0, random);
   const double tc = 1e-3;
-  EventDrivenEngine<Slab<>, SettlingLayer> engine(
-      slab, r, v, {.restitution = 0.5, .wall_restitution = 0.5}, {.tc_duration = tc}, {}, {}, 17,
-      {}, Gravity<double>{.acceleration = 1});
+  auto engine = thermal_start<SettlingLayer>(slab, n, 17, {.restitution = 0.5, .wall_restitution = 0.5},
+                                             {.tc_duration = tc}, 1.0, {},
+                                             Gravity<double>{.acceleration = 1});
   const double until = 20;
   run_within_budget(engine, until, 1.0, std::int64_t(10 * double(n) * until / tc));
   CHECK(granular_temperature(engine.velocities()).horizontal < 1e-3);  // settled
@@ -303,14 +299,11 @@ TEST_CASE("a dense, strongly inelastic layer on vibrated plates keeps advancing 
   // oscillating wall locks into inelastic collapse. Same budget as above.
   const Index n = 200;
   const Slab<> slab = square_slab_for_density<double>(n, 0.8);
-  Random random(19);
-  const Matrix3X<double> r = lattice_placement(slab, n, random);
-  Matrix3X<double> v(3, n);
-  thermal_velocities(v, 0.01, random);
   const double tc = 1e-3;
-  EventDrivenEngine<Slab<>, ShakenLayer> engine(
-      slab, r, v, {.restitution = 0.5, .wall_restitution = 0.5}, {.tc_duration = tc}, {}, {}, 19,
-      VibratedPlates<double>::from_acceleration(2, 1, 1), Gravity<double>{.acceleration = 1});
+  auto engine = thermal_start<ShakenLayer>(slab, n, 19, {.restitution = 0.5, .wall_restitution = 0.5},
+                                           {.tc_duration = tc}, 0.01,
+                                           VibratedPlates<double>::from_acceleration(2, 1, 1),
+                                           Gravity<double>{.acceleration = 1});
   const double until = 5;  // periods
   run_within_budget(engine, until, 0.25, std::int64_t(10 * double(n) * until / tc));
   CHECK(engine.counts().wall_collisions > 0);
