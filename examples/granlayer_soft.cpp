@@ -85,6 +85,7 @@
 
 #include "cli_checks.hpp"
 #include "interrupts.hpp"
+#include "run_checkpoint.hpp"
 #include "run_control.hpp"
 #include "run_control_options.hpp"
 #include "trajectory_output.hpp"
@@ -441,13 +442,7 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
   Averages a;
   Results out;
   if (resumed != nullptr) {
-    require_checkpoint_kind(*resumed, kind, control.resume);
-    StateReader reader(resumed->state);
-    Scene stored;
-    reader(stored);
-    engine.emplace(Engine::restore(reader));
-    reader(a);
-    reader.expect_end();
+    programs::read_run_checkpoint<Scene>(*resumed, kind, control.resume, engine, a);
   } else {
     Random random(scene.seed);
     RoughSphereStore<> store(n);
@@ -504,12 +499,7 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
   };
   auto save = [&](const std::string& path) {
     if (trajectory) a.trajectory = trajectory->progress();
-    StateWriter writer;
-    writer(scene);
-    engine->save(writer);
-    writer(a);
-    write_checkpoint_file(path, {.version = version_string(), .kind = kind,
-                                 .description = control.scene_record, .state = writer.bytes()});
+    programs::write_run_checkpoint(path, kind, control.scene_record, scene, *engine, a);
   };
   // Between chunks: the progress line, a checkpoint when due, and an interrupt. True: stop.
   auto serve = [&]() {

@@ -59,6 +59,7 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/velocity_distribution.hpp>
 
+#include "run_checkpoint.hpp"
 #include "run_control.hpp"
 #include "start_checks.hpp"
 #include "trajectory_output.hpp"
@@ -303,13 +304,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   std::optional<Engine> engine;
   Measurement m;
   if (resumed != nullptr) {
-    require_checkpoint_kind(*resumed, kind, control.resume);
-    StateReader reader(resumed->state);
-    HardScene stored;
-    reader(stored);
-    engine.emplace(Engine::restore(reader));
-    reader(m);
-    reader.expect_end();
+    read_run_checkpoint<HardScene>(*resumed, kind, control.resume, engine, m);
     // --collisions on resume counts the collisions still to measure.
     if (control.further >= 0) {
       scene.collisions = long(control.further) +
@@ -368,12 +363,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   };
   auto save = [&](const std::string& path) {
     if (trajectory) m.trajectory = trajectory->progress();
-    StateWriter writer;
-    writer(scene);
-    engine->save(writer);
-    writer(m);
-    write_checkpoint_file(path, {.version = version_string(), .kind = kind,
-                                 .description = scene_toml(scene), .state = writer.bytes()});
+    write_run_checkpoint(path, kind, scene_toml(scene), scene, *engine, m);
   };
   // Between chunks: the progress line, a checkpoint when due, and an interrupt. True: stop.
   auto serve = [&]() {
