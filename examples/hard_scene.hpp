@@ -445,7 +445,8 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     const PressureReading p = engine->observer().reading(engine->time(), geometry.lengths(),
                                                          geometry.diameter, PlateGeometry<G>);
     const Matrix3X<double> velocities = engine->velocities();
-    const double t = granular_temperature(velocities).total;
+    const Temperature temperature = granular_temperature(velocities);
+    const double t = temperature.total;
     const VelocityKurtosis kurtosis = velocity_kurtosis(velocities);
     m.kurtosis_h.add(kurtosis.horizontal);
     m.kurtosis_v.add(kurtosis.vertical);
@@ -457,19 +458,17 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       m.normal.add(p.tensor.z() / t);
       m.normal_plate.add(p.tensor.z() / t);
     }
-    m.psi8.add(psi8.measure(engine->positions()).global);
+    const Matrix3X<double> positions = engine->positions();
+    m.psi8.add(psi8.measure(positions).global);
     m.injected += engine->energy_accounts().injected;
     m.dissipated += engine->energy_accounts().dissipated;
     if constexpr (vibrated) {
-      const Temperature temperature = granular_temperature(velocities);
       m.temperature_h.add(temperature.horizontal);
       m.temperature_v.add(temperature.vertical);
       m.lifted += engine->energy_accounts().lifted;
       const auto& probe = engine->probe();
       m.plate_work += probe.totals().work(0) + probe.totals().work(1);
-      const Matrix3X<double> positions = engine->positions();
-      psi8.measure(positions);
-      m.fields->sample(positions, velocities, psi8.per_particle());
+      m.fields->sample(positions, velocities, psi8.per_particle());  // ψ8_i of the sample above
       for (Index bin = 0; bin < probe.bins().count(); ++bin) {
         m.map_work[std::size_t(bin)] += probe.power_per_area(bin) * probe.totals().elapsed();
       }
