@@ -35,17 +35,27 @@ struct GapFunction {
   double omega = 0;  ///< the plate's angular frequency (1 / time), >= 0
   double phase = 0;  ///< φ, the plate's phase now (radians)
 
-  [[nodiscard]] double operator()(double t) const {
-    // sin(ωt + φ) − sin φ in product form keeps its digits when ωt is small.
-    const double half = 0.5 * omega * t;
-    return c0 + t * (c1 + 0.5 * c2 * t) + 2 * q * std::cos(half + phase) * std::sin(half);
+  /// f, f' and f'' at one time.
+  struct Point {
+    double value, rate, curvature;
+  };
+  /// f, f' and f'' at t, given sin φ and cos φ (a search computes them once), from one sine and
+  /// cosine of x = ωt: sin(x + φ) − sin φ = cos φ sin x + sin φ (cos x − 1), and
+  /// cos x − 1 = −sin² x / (1 + cos x) where that has no cancellation, so f keeps its digits
+  /// when ωt is small.
+  [[nodiscard]] Point at(double t, double sin_phase, double cos_phase) const {
+    const double x = omega * t;
+    const double sx = std::sin(x), cx = std::cos(x);
+    const double versine = cx < 0 ? cx - 1 : -sx * sx / (1 + cx);
+    const double sin_theta = sin_phase * cx + cos_phase * sx;
+    const double cos_theta = cos_phase * cx - sin_phase * sx;
+    return {c0 + t * (c1 + 0.5 * c2 * t) + q * (cos_phase * sx + sin_phase * versine),
+            c1 + c2 * t + q * omega * cos_theta, c2 - q * omega * omega * sin_theta};
   }
-  [[nodiscard]] double rate(double t) const {
-    return c1 + c2 * t + q * omega * std::cos(omega * t + phase);
-  }
-  [[nodiscard]] double curvature(double t) const {
-    return c2 - q * omega * omega * std::sin(omega * t + phase);
-  }
+  [[nodiscard]] Point at(double t) const { return at(t, std::sin(phase), std::cos(phase)); }
+  [[nodiscard]] double operator()(double t) const { return at(t).value; }
+  [[nodiscard]] double rate(double t) const { return at(t).rate; }
+  [[nodiscard]] double curvature(double t) const { return at(t).curvature; }
 };
 
 namespace detail {
@@ -193,22 +203,8 @@ inline double earliest_contact(const GapFunction& f, double horizon, double sin_
     }
     return std::max(best, std::nextafter(t, never));
   };
-  // f, f' and f'' at t from one sine and cosine of ω t (the phase's are computed once):
-  // sin(ωt + φ) − sin φ = cos φ sin x + sin φ (cos x − 1), and cos x − 1 = −sin² x / (1 + cos x)
-  // where that has no cancellation.
-  struct Point {
-    double value, rate, curvature;
-  };
-  auto at = [&](double t) {
-    const double x = f.omega * t;
-    const double sx = std::sin(x), cx = std::cos(x);
-    const double versine = cx < 0 ? cx - 1 : -sx * sx / (1 + cx);
-    const double sin_theta = sin_phase * cx + cos_phase * sx;
-    const double cos_theta = cos_phase * cx - sin_phase * sx;
-    return Point{f.c0 + t * (f.c1 + 0.5 * f.c2 * t) + f.q * (cos_phase * sx + sin_phase * versine),
-                 f.c1 + f.c2 * t + f.q * f.omega * cos_theta,
-                 f.c2 - f.q * f.omega * f.omega * sin_theta};
-  };
+  using Point = GapFunction::Point;
+  auto at = [&](double t) { return f.at(t, sin_phase, cos_phase); };
   struct ValueAndSlope {
     double value, slope;
   };
