@@ -119,7 +119,7 @@ void BM_TimeStepped_Step(benchmark::State& state) {
   for (auto _ : state) engine.run(steps_per_iteration);
   state.SetItemsProcessed(state.iterations() * steps_per_iteration * spheres);
   state.counters["threads"] = double(engine.threads());
-  state.counters["list_pairs_per_sphere"] = double(engine.neighbor_list().pair_count()) / spheres;
+  state.counters["list_pairs_per_sphere"] = double(engine.listed_pairs()) / spheres;
 }
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, Paper)->Arg(1)->Arg(2)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoSpin)->Arg(1)->UseRealTime();

@@ -34,8 +34,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -51,7 +53,10 @@
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
+#include "granlayer/engine/detail/boxed.hpp"
 #include "granlayer/engine/detail/soft_contacts.hpp"
+#include "granlayer/engine/detail/spatial_shares.hpp"
+#include "granlayer/engine/detail/spin_barrier.hpp"
 #include "granlayer/forcing/detail/list_partners.hpp"
 #include "granlayer/forcing/gravity.hpp"
 #include "granlayer/forcing/none.hpp"
@@ -78,7 +83,10 @@ struct TimeStepOptions {
   /// (1 + near_margin) σ, refreshed from it whenever a sphere has moved half the margin. The
   /// contact search scans only these. 0 or >= skin turns the near list off.
   S near_margin = S(0.05);
-  /// Threads for the force loop (1 unless built with OpenMP), >= 1.
+  /// Threads that share the work (1 unless built with OpenMP), >= 1. With more than one, each
+  /// owns a band of the layer and the spheres in it, renumbered at every rebuild of the
+  /// Verlet list (engine/detail/spatial_shares.hpp); what the engine shows stays in the
+  /// user's order.
   int threads = 1;
   /// Deepest overlap allowed, in diameters, (0, 1]. The linear spring is a law for small
   /// overlaps: a contact deeper than this stops the run with a RuntimeError naming it. The
@@ -294,12 +302,17 @@ class TimeSteppedEngine {
 #if !defined(_OPENMP)
     threads_ = 1;
 #endif
-    buffers_.resize(std::size_t(threads_ - 1));
-    for (ForceBuffer& buffer : buffers_) {
-      buffer.force.setZero(3, particles_.size());
-      if constexpr (rotates) buffer.spin_up.setZero(3, particles_.size());
-    }
     tallies_.resize(std::size_t(threads_));
+    if (threads_ > 1) {
+      const S sigma = slab_.diameter;
+      const Index n = particles_.size();
+      team_.emplace(slab_, sigma, options_.skin * sigma,
+                    std::min(options_.near_margin, options_.skin) * sigma, threads_, n);
+      for (int t = 0; t < threads_; ++t) {
+        team_->shares.foreign_force[std::size_t(t)].setZero(3, n);
+        if constexpr (rotates) team_->shares.foreign_spin[std::size_t(t)].setZero(3, n);
+      }
+    }
   }
 
   // What changes as the run goes on, beyond the spheres (save() writes them first).
@@ -307,13 +320,38 @@ class TimeSteppedEngine {
   void visit_progress(Archive& archive) {
     archive(list_, near_, accounts_, deepest_, time_, steps_, refreshes_, moved_beyond_skin_,
             moved_beyond_margin_, random_);
+    // Several threads renumber the spheres and list their own pairs: the order and the shares
+    // are state too (options_, archived before, says how many threads).
+    if (options_.threads > 1 && !team_) {
+      throw RuntimeError("granlayer: this soft-sphere state was saved by a run on " +
+                         std::to_string(options_.threads) +
+                         " threads, and this program is built without OpenMP");
+    }
+    if (team_) archive(team_->shares);
   }
 
   // A checksum-valid file of another program version could still disagree with itself.
   void check_restored() const {
     const Index n = particles_.size();
-    const bool fits = particles_.forces().cols() == n && list_.reference_positions().cols() == n &&
-                      std::isfinite(time_) && steps_ >= 0;
+    bool fits = particles_.forces().cols() == n && std::isfinite(time_) && steps_ >= 0;
+    if (team_) {
+      const detail::SpatialShares<S>& shares = team_->shares;
+      const auto t_count = std::size_t(threads_);
+      fits = fits && shares.order.size() == std::size_t(n) && shares.rank.size() == std::size_t(n) &&
+             shares.first.size() == t_count + 1 && shares.first_cell.size() == t_count + 1 &&
+             shares.foreign.size() == t_count && shares.first.front() == 0 &&
+             shares.first.back() == n;
+      for (std::size_t k = 0; fits && k < std::size_t(n); ++k) {
+        const Index user = shares.order[k];
+        fits = user >= 0 && user < n && shares.rank[std::size_t(user)] == Index(k);
+      }
+      for (std::size_t t = 0; fits && t < t_count; ++t) {
+        fits = shares.first[t] <= shares.first[t + 1] &&
+               shares.outer[t].reference_positions().cols() == n;
+      }
+    } else {
+      fits = fits && list_.reference_positions().cols() == n;
+    }
     if (!fits) {
       throw RuntimeError("granlayer: the restored soft-sphere state's arrays do not agree with "
                          "each other");
@@ -332,6 +370,11 @@ class TimeSteppedEngine {
   void run(Index count) {
     require_in_range<Index>("steps", count, 0, std::numeric_limits<Index>::max(), "[0, 2^63)");
     if (count == 0) return;
+    if (team_) {
+      team_->user_view_fresh = false;
+      run_shared(count);
+      return;
+    }
     kick_drift(dt_ / 2);
     for (Index k = 0; k < count; ++k) {
       time_ = S(steps_ + 1) * dt_;  // a product, not a running sum: no drift over 10^9 steps
@@ -355,10 +398,11 @@ class TimeSteppedEngine {
   /// between its two kicks (the neighbour lists are refreshed if the spheres moved far enough).
   /// For benchmarks of the force loop alone.
   void refresh_forces() {
+    if (team_) team_->user_view_fresh = false;
     check_displacements();
-    refresh_lists();
     particles_.forces().setZero();
     if constexpr (rotates) particles_.torques().setZero();
+    refresh_lists();
     force_pass</*record=*/false, no_kick>();
     settle_tallies</*record=*/false>(/*moved=*/false);
   }
@@ -377,11 +421,36 @@ class TimeSteppedEngine {
   [[nodiscard]] S dt() const { return dt_; }
   [[nodiscard]] Index steps() const { return steps_; }
   [[nodiscard]] int threads() const { return threads_; }
-  [[nodiscard]] const Store& particles() const { return particles_; }
+  /// The spheres, in the order they were given. On several threads the engine keeps them in
+  /// another order and this is a copy in the user's, made on the first call after the spheres
+  /// moved (O(N)); the reference stays valid until the next step.
+  [[nodiscard]] const Store& particles() const {
+    if (!team_) return particles_;
+    if (!team_->user_view_fresh) {
+      team_->user_view.gather_from(particles_, team_->shares.rank, 0, particles_.size());
+      team_->user_view_fresh = true;
+    }
+    return team_->user_view;
+  }
   [[nodiscard]] const Slab<S>& slab() const { return slab_; }
   [[nodiscard]] const Contact& contacts() const { return contacts_; }
   [[nodiscard]] const Plates& plates() const { return plates_; }
-  [[nodiscard]] const VerletList<S>& neighbor_list() const { return list_; }
+  /// The Verlet list, on one thread (its pairs are numbered as particles() are). Several
+  /// threads keep a list each, of their own spheres in their own order: RuntimeError.
+  [[nodiscard]] const VerletList<S>& neighbor_list() const {
+    if (team_) {
+      throw RuntimeError("granlayer: neighbor_list() of an engine on " + std::to_string(threads_) +
+                         " threads: each thread lists its own pairs (listed_pairs() counts them)");
+    }
+    return list_;
+  }
+  /// Number of pairs in the Verlet list (or lists, one per thread).
+  [[nodiscard]] Index listed_pairs() const {
+    if (!team_) return list_.pair_count();
+    Index total = 0;
+    for (const VerletList<S>& list : team_->shares.outer) total += list.pair_count();
+    return total;
+  }
   /// How often the neighbour lists were renewed since the start: the skin's cost side
   /// (docs/accuracy.md).
   struct ListRefreshes {
@@ -436,10 +505,15 @@ class TimeSteppedEngine {
   [[nodiscard]] S pair_elastic_energy() const {
     const S sigma = slab_.diameter;
     S energy = 0;
-    list_.for_each_pair(particles_.positions(), [&](Index, Index, const Vec3<S>& d) {
+    const auto add = [&](Index, Index, const Vec3<S>& d) {
       const S r = d.norm();
       if (r < sigma) energy += contacts_.sphere.young * (sigma - r) * (sigma - r) / 2;
-    });
+    };
+    if (!team_) {
+      list_.for_each_pair(particles_.positions(), add);
+    } else {
+      for (const VerletList<S>& list : team_->shares.outer) list.for_each_pair(particles_.positions(), add);
+    }
     return energy;
   }
   /// Elastic energy per unit sphere mass stored in sphere–plate contacts, Σ Y_w δ²/2.
@@ -477,8 +551,14 @@ class TimeSteppedEngine {
     /// when the list was last built, every sphere touching i among them.
     template <class F>
     void for_each_neighbour(Index i, F&& f) {
-      const VerletList<S>& list = engine_.list_;
-      engine_.partners_.update(size(), list.firsts(), list.seconds(), list.builds());
+      if (!engine_.team_) {
+        const VerletList<S>& list = engine_.list_;
+        engine_.partners_.update(size(), list.firsts(), list.seconds(), list.builds());
+      } else {
+        engine_.join_shared_pairs();
+        engine_.partners_.update(size(), engine_.team_->joined_firsts, engine_.team_->joined_seconds,
+                                 engine_.team_->shares.outer[0].builds());
+      }
       engine_.partners_.for_each(i, f);
     }
 
@@ -493,6 +573,31 @@ class TimeSteppedEngine {
     if constexpr (probing) accounts_.injected_by_kicks += dv.dot(v) + dv.squaredNorm() / 2;
     v += dv;
   }
+
+  // What several threads share besides the spheres (engine/detail/spatial_shares.hpp).
+  struct Team {
+    Team(const Slab<S>& slab, S cutoff, S skin, S margin, int threads, Index n)
+        : shares(slab, cutoff, skin, margin, threads, n),
+          barrier(threads),
+          scratch(n),
+          scratch_order(std::size_t(n)),
+          user_view(n) {}
+    detail::SpatialShares<S> shares;
+    detail::SpinBarrier barrier;
+    Store scratch;  // the spheres in their new order, during a renumbering
+    std::vector<Index> scratch_order;
+    // What particles() shows, made when asked for: the spheres in the user's order.
+    mutable Store user_view;
+    mutable bool user_view_fresh = false;
+    std::vector<std::int32_t> joined_firsts;  // the threads' pairs joined, for local kicks
+    std::vector<std::int32_t> joined_seconds;
+    Index joined_build = -1;
+    // What thread 0 tells the team between barriers.
+    bool stop = false;
+    bool rebuild_now = false;
+    bool refilter_now = false;
+    std::exception_ptr failure;
+  };
 
   static constexpr int no_kick = 0;
   static constexpr int half_kick = 1;
@@ -525,12 +630,7 @@ class TimeSteppedEngine {
     std::vector<PlateRecord> records;   // plate work for the probe, in sphere order
     std::vector<std::int32_t> touching;  // scratch: spheres touching a plate
     std::vector<std::uint8_t> flags;     // scratch: the same, one flag per sphere
-  };
-
-  struct ForceBuffer {
-    Matrix3X<S> force;
-    Matrix3X<S> spin_up;
-    std::vector<std::int32_t> touching;
+    std::vector<std::int32_t> pairs;     // scratch on several threads: own listed pairs in contact
   };
 
   static const Slab<S>& validated(const Slab<S>& slab) {
@@ -617,15 +717,32 @@ class TimeSteppedEngine {
       rebuild_list();
       ++refreshes_.rebuilds;
     } else if (use_near_ && moved_beyond_margin_) {
-      near_.rebuild_from(list_, particles_.positions(), threads_);
+      if (team_) {
+        in_team([&](int t) { refresh_own_near_list(t); });
+      } else {
+        near_.rebuild_from(list_, particles_.positions());
+      }
       ++refreshes_.near_refreshes;
     }
   }
 
-  // The pairs the contact search scans.
-  [[nodiscard]] const VerletList<S>& candidates() const { return use_near_ ? near_ : list_; }
+  // The lists of thread t: the engine's own on one thread.
+  [[nodiscard]] const VerletList<S>& outer_of(int t) const {
+    return team_ ? team_->shares.outer[std::size_t(t)] : list_;
+  }
+  [[nodiscard]] const VerletList<S>& near_of(int t) const {
+    return team_ ? team_->shares.near[std::size_t(t)] : near_;
+  }
+  // The pairs thread t's contact search scans.
+  [[nodiscard]] const VerletList<S>& candidates(int t = 0) const {
+    return use_near_ ? near_of(t) : outer_of(t);
+  }
 
   void rebuild_list() {
+    if (team_) {
+      in_team([&](int t) { shared_rebuild(t); });
+      return;
+    }
     // Periodic coordinates are folded only here: between rebuilds the list's stored images
     // assume the positions it was built on.
     auto& r = particles_.positions();
@@ -649,7 +766,7 @@ class TimeSteppedEngine {
 
   // kick_drift on spheres [begin, end); returns whether one of them moved beyond the outer
   // list's trigger, and beyond the near list's.
-  std::array<bool, 2> kick_drift_range(Index begin, Index end, S h) {
+  std::array<bool, 2> kick_drift_range(Index begin, Index end, S h, int t = 0) {
     S* w = nullptr;
     S* alpha = nullptr;
     if constexpr (rotates) {
@@ -661,28 +778,36 @@ class TimeSteppedEngine {
     return kick_drift_pass(end - begin, particles_.positions().data() + 3 * begin,
                            particles_.velocities().data() + 3 * begin,
                            particles_.forces().data() + 3 * begin, w, alpha, h, dt_, fall,
-                           list_.reference_positions().data() + 3 * begin,
-                           near_reference() + 3 * begin, list_.rebuild_trigger2(),
-                           near_trigger2());
+                           outer_of(t).reference_positions().data() + 3 * begin,
+                           near_reference(t) + 3 * begin, outer_of(t).rebuild_trigger2(),
+                           near_trigger2(t));
   }
 
   // Sets moved_beyond_skin_ and moved_beyond_margin_ from the present positions.
   void check_displacements() {
-    const std::array<bool, 2> moved =
-        moved_beyond(particles_.size(), particles_.positions().data(),
-                     list_.reference_positions().data(), near_reference(),
-                     list_.rebuild_trigger2(), near_trigger2());
-    moved_beyond_skin_ = moved[0];
-    moved_beyond_margin_ = moved[1];
+    moved_beyond_skin_ = false;
+    moved_beyond_margin_ = false;
+    for (int t = 0; t < threads_; ++t) {
+      const Index begin = team_ ? team_->shares.moved_begin(t) : 0;
+      const Index end = team_ ? team_->shares.moved_end(t) : particles_.size();
+      const std::array<bool, 2> moved =
+          moved_beyond(end - begin, particles_.positions().data() + 3 * begin,
+                       outer_of(t).reference_positions().data() + 3 * begin,
+                       near_reference(t) + 3 * begin, outer_of(t).rebuild_trigger2(),
+                       near_trigger2(t));
+      moved_beyond_skin_ = moved_beyond_skin_ || moved[0];
+      moved_beyond_margin_ = moved_beyond_margin_ || moved[1];
+    }
   }
 
   // What the near-list test compares with. Without a near list it runs against the outer
   // reference with no limit: never true.
-  [[nodiscard]] const S* near_reference() const {
-    return use_near_ ? near_.reference_positions().data() : list_.reference_positions().data();
+  [[nodiscard]] const S* near_reference(int t) const {
+    return use_near_ ? near_of(t).reference_positions().data()
+                     : outer_of(t).reference_positions().data();
   }
-  [[nodiscard]] S near_trigger2() const {
-    return use_near_ ? near_.rebuild_trigger2() : std::numeric_limits<S>::infinity();
+  [[nodiscard]] S near_trigger2(int t) const {
+    return use_near_ ? near_of(t).rebuild_trigger2() : std::numeric_limits<S>::infinity();
   }
 
   // The loop of kick_drift over the flat arrays, in blocks of four spheres (twelve scalars), so
@@ -820,17 +945,18 @@ class TimeSteppedEngine {
   // kernel runs on those alone.
   // The first pass: the listed pairs [begin, end) in contact now, into `touching`; returns how
   // many.
-  std::size_t find_touching(Index begin, Index end, std::vector<std::int32_t>& touching) const {
+  std::size_t find_touching(const VerletList<S>& list, Index begin, Index end,
+                            std::vector<std::int32_t>& touching) const {
     const S* x = particles_.positions().data();
-    const std::int32_t* firsts = candidates().firsts().data();
-    const std::int32_t* seconds = candidates().seconds().data();
-    const std::uint8_t* codes = candidates().shift_codes().data();
+    const std::int32_t* firsts = list.firsts().data();
+    const std::int32_t* seconds = list.seconds().data();
+    const std::uint8_t* codes = list.shift_codes().data();
     const S sigma = slab_.diameter;
     const S sigma2 = sigma * sigma;
     touching.resize(std::size_t(end - begin));
     std::int32_t* found = touching.data();
     std::size_t count = 0;
-    const Index unshifted_end = std::min(end, candidates().unshifted_count());
+    const Index unshifted_end = std::min(end, list.unshifted_count());
     for (Index k = begin; k < unshifted_end; ++k) {
       const Index i = firsts[k];
       const Index j = seconds[k];
@@ -840,10 +966,10 @@ class TimeSteppedEngine {
       found[count] = std::int32_t(k);
       count += std::size_t(dx * dx + dy * dy + dz * dz < sigma2);
     }
-    for (Index k = std::max(begin, candidates().unshifted_count()); k < end; ++k) {
+    for (Index k = std::max(begin, list.unshifted_count()); k < end; ++k) {
       const Index i = firsts[k];
       const Index j = seconds[k];
-      const Vec3<S>& shift = candidates().shift(codes[k]);
+      const Vec3<S>& shift = list.shift(codes[k]);
       const S dx = x[3 * i] - x[3 * j] + shift[0];
       const S dy = x[3 * i + 1] - x[3 * j + 1] + shift[1];
       const S dz = x[3 * i + 2] - x[3 * j + 2] + shift[2];
@@ -854,19 +980,32 @@ class TimeSteppedEngine {
     return count;
   }
 
-  // The contact kernel on the listed pairs found[0, count), into `a` and `alpha`. The deepest
-  // of them goes to `tally` (pair_r2, pair): a select per contact, no branch, hidden behind the
-  // kernel's square root and division.
-  template <bool Dissipation>
-  void apply_pair_kernel(const std::int32_t* found, std::size_t count, S* a, S* alpha,
-                         SphereTally& tally) const {
+  // Where the contact kernel puts forces and spin-ups: into `a` and `alpha`, but those of a
+  // second sphere from `foreign_from` on into `foreign_a` and `foreign_alpha` (another
+  // thread's spheres, see engine/detail/spatial_shares.hpp; the same arrays on one thread).
+  struct ForceTargets {
+    S* a;
+    S* alpha;
+    Index foreign_from;
+    S* foreign_a;
+    S* foreign_alpha;
+  };
+
+  // The contact kernel on the pairs found[0, count) of `list`, into `into` (`Shared`: a second
+  // sphere may be foreign). The deepest of them goes to `tally` (pair_r2, pair): a select per
+  // contact, no branch, hidden behind the kernel's square root and division.
+  template <bool Dissipation, bool Shared = false>
+  void apply_pair_kernel(const VerletList<S>& list, const std::int32_t* found, std::size_t count,
+                         const ForceTargets& into, SphereTally& tally) const {
     const S* x = particles_.positions().data();
     const S* v = particles_.velocities().data();
     const S* w = nullptr;
     if constexpr (rotates) w = particles_.angular_velocities().data();
-    const std::int32_t* firsts = candidates().firsts().data();
-    const std::int32_t* seconds = candidates().seconds().data();
-    const std::uint8_t* codes = candidates().shift_codes().data();
+    const std::int32_t* firsts = list.firsts().data();
+    const std::int32_t* seconds = list.seconds().data();
+    const std::uint8_t* codes = list.shift_codes().data();
+    S* const a = into.a;
+    S* const alpha = into.alpha;
     const detail::PairConstants<S> constants(contacts_.sphere, shear(), slab_.diameter);
     S lost_normal = 0;
     S lost_tangential = 0;
@@ -876,7 +1015,7 @@ class TimeSteppedEngine {
       const Index k = found[m];
       const Index i = firsts[k];
       const Index j = seconds[k];
-      const Vec3<S>& shift = candidates().shift(codes[k]);
+      const Vec3<S>& shift = list.shift(codes[k]);
       const S d[3] = {x[3 * i] - x[3 * j] + shift[0], x[3 * i + 1] - x[3 * j + 1] + shift[1],
                       x[3 * i + 2] - x[3 * j + 2] + shift[2]};
       const S r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -892,14 +1031,19 @@ class TimeSteppedEngine {
       detail::ContactResult<S> contact{};
       detail::pair_contact<S, shears, rotates, Dissipation>(constants, d, r2, dv, spin_sum,
                                                             contact);
+      // The one-thread kernel has no select here: in A/B runs it cost 9 % of the step.
+      bool foreign = false;
+      if constexpr (Shared) foreign = j >= into.foreign_from;
+      S* const a_j = foreign ? into.foreign_a : a;
       for (int c = 0; c < 3; ++c) {
         a[3 * i + c] += contact.force[c];
-        a[3 * j + c] -= contact.force[c];
+        a_j[3 * j + c] -= contact.force[c];
       }
       if constexpr (rotates) {
+        S* const alpha_j = foreign ? into.foreign_alpha : alpha;
         for (int c = 0; c < 3; ++c) {
           alpha[3 * i + c] += contact.spin_up[c];
-          alpha[3 * j + c] += contact.spin_up[c];
+          alpha_j[3 * j + c] += contact.spin_up[c];
         }
       }
       if constexpr (Dissipation) {
@@ -913,46 +1057,23 @@ class TimeSteppedEngine {
     tally.pair = deepest;
   }
 
-  // What a step does after the spheres moved: the forces, then the kick (and the next drift),
-  // split among the threads. Thread t takes an equal run of listed pairs and writes into its
-  // own buffer (thread 0 into the store), so no two threads touch one force; after a barrier,
-  // each thread takes an equal run of spheres, sums the buffers into them in thread order, adds
-  // the plate forces and kicks them. The result is the same for any schedule.
+  // What a step does after the spheres moved: the forces, then the kick (and the next drift).
+  // On several threads each does this for its own pairs and spheres (shared_forces).
   template <bool Record, int Kick>
   void force_pass() {
-    if (threads_ == 1) {
-      SphereTally& tally = tallies_[0];
-      tally.touching_pairs = find_touching(0, candidates().pair_count(), touching_);
-      S* alpha = nullptr;
-      if constexpr (rotates) alpha = particles_.torques().data();
-      clear_pair_findings(tally);
-      apply_pair_kernel<probing>(touching_.data(), tally.touching_pairs,
-                                 particles_.forces().data(), alpha, tally);
-      sphere_phase<Record, Kick>(0, particles_.size(), tally);
+    if (team_) {
+      in_team([&](int t) { shared_forces<Record, Kick>(t); });
       return;
     }
-#if defined(_OPENMP)
-    // Three phases, a barrier between each. (1) Thread t searches an equal run of listed pairs
-    // for contacts. (2) The contacts found are shared out equally, whoever found them: they
-    // cluster where the layer is dense, and the kernel is the costly part. Thread t writes into
-    // its own buffer (thread 0 into the store), so no two threads touch one force. (3) Thread t
-    // takes an equal run of spheres, sums the buffers into them in thread order, adds the plate
-    // forces and kicks them. The result is the same for any schedule.
-#pragma omp parallel num_threads(threads_)
-    {
-      const int t = omp_get_thread_num();
-      const Index pairs = candidates().pair_count();
-      std::vector<std::int32_t>& found = t == 0 ? touching_ : buffers_[std::size_t(t - 1)].touching;
-      tallies_[std::size_t(t)].touching_pairs =
-          find_touching(pairs * t / threads_, pairs * (t + 1) / threads_, found);
-#pragma omp barrier
-      pair_share(t);
-#pragma omp barrier
-      const Index n = particles_.size();
-      sphere_phase<Record, Kick>(n * t / threads_, n * (t + 1) / threads_,
-                                 tallies_[std::size_t(t)]);
-    }
-#endif
+    SphereTally& tally = tallies_[0];
+    tally.touching_pairs = find_touching(candidates(), 0, candidates().pair_count(), touching_);
+    S* alpha = nullptr;
+    if constexpr (rotates) alpha = particles_.torques().data();
+    S* a = particles_.forces().data();
+    clear_pair_findings(tally);
+    apply_pair_kernel<probing>(candidates(), touching_.data(), tally.touching_pairs,
+                               {a, alpha, particles_.size(), a, alpha}, tally);
+    sphere_phase<Record, Kick>(0, particles_.size(), tally);
   }
 
   static void clear_pair_findings(SphereTally& tally) {
@@ -962,37 +1083,249 @@ class TimeSteppedEngine {
     tally.pair = -1;
   }
 
-  // Thread t's equal share of all contacts found, taken from the threads' lists in order.
-  void pair_share(int t) {
-    const Index n = particles_.size();
+  // Runs body(t) on a team of threads_ threads, t = 0 … threads_ − 1. body must not throw
+  // (serial parts that may run inside `guarded`). A team smaller than asked for (a call from
+  // inside a parallel region, a thread limit) runs nothing and is refused: the work is split
+  // for threads_ threads, and fewer would leave some of it undone.
+  template <class Body>
+  void in_team(Body&& body) {
+#if defined(_OPENMP)
+    int size = threads_;
+#pragma omp parallel num_threads(threads_)
+    {
+      if (omp_get_num_threads() == threads_) {
+        body(omp_get_thread_num());
+      } else {
+#pragma omp single
+        size = omp_get_num_threads();
+      }
+    }
+    if (size != threads_) {
+      throw RuntimeError("granlayer: the soft-sphere engine asked OpenMP for " +
+                         std::to_string(threads_) + " threads and got " + std::to_string(size) +
+                         " (a call from inside a parallel region, or OMP_THREAD_LIMIT?)");
+    }
+#else
+    (void)body;
+#endif
+  }
+
+  // A serial part of a team's run, on thread 0: an exception stops the run at the team's next
+  // check of team_->stop and is thrown once the team has ended.
+  template <class Part>
+  void guarded(Part&& part) {
+    try {
+      part();
+    } catch (...) {
+      team_->failure = std::current_exception();
+      team_->stop = true;
+    }
+  }
+
+  void team_barrier() { team_->barrier.arrive_and_wait(); }
+
+  // run() on several threads, in one team for all `count` steps. Thread 0 does the serial
+  // parts (the clock, the tallies, the forcing) while the others wait at the next barrier.
+  void run_shared(Index count) {
+    team_->stop = false;
+    team_->failure = nullptr;
+    in_team([&](int t) {
+      SphereTally& mine = tallies_[std::size_t(t)];
+      {
+        const std::array<bool, 2> moved =
+            kick_drift_range(team_->shares.moved_begin(t), team_->shares.moved_end(t), dt_ / 2, t);
+        mine.moved_beyond_skin = moved[0];
+        mine.moved_beyond_margin = moved[1];
+      }
+      team_barrier();
+      if (t == 0) combine_moved();
+      for (Index k = 0; k < count; ++k) {
+        if (t == 0) {
+          time_ = S(steps_ + 1) * dt_;  // a product, not a running sum: no drift over 10^9 steps
+          plan_refresh();
+        }
+        team_barrier();
+        if (team_->stop) break;
+        if (team_->rebuild_now) {
+          shared_rebuild(t);
+        } else if (team_->refilter_now) {
+          refresh_own_near_list(t);
+        }
+        if constexpr (driven) {
+          team_barrier();
+          if (t == 0) {
+            guarded([&] {
+              ForcingView view(*this);
+              forcing_.apply(view, double(time_), double(dt_));
+            });
+          }
+          team_barrier();
+          if (team_->stop) break;
+        }
+        if (k + 1 < count) {
+          shared_forces<probing, kick_and_drift>(t);
+        } else {
+          shared_forces<probing, half_kick>(t);
+        }
+        team_barrier();
+        if (t == 0) {
+          guarded([&] {
+            ++steps_;
+            settle_tallies<probing>(/*moved=*/k + 1 < count);
+          });
+        }
+      }
+    });
+    if (team_->failure) std::rethrow_exception(team_->failure);
+  }
+
+  // The displacement flags of the threads' last drift, combined (thread 0, between barriers).
+  void combine_moved() {
+    moved_beyond_skin_ = false;
+    moved_beyond_margin_ = false;
+    for (const SphereTally& tally : tallies_) {
+      moved_beyond_skin_ = moved_beyond_skin_ || tally.moved_beyond_skin;
+      moved_beyond_margin_ = moved_beyond_margin_ || tally.moved_beyond_margin;
+    }
+  }
+
+  // What refresh_lists would do, for the team to do together (thread 0, between barriers).
+  void plan_refresh() {
+    team_->rebuild_now = moved_beyond_skin_;
+    team_->refilter_now = !team_->rebuild_now && use_near_ && moved_beyond_margin_;
+    if (team_->rebuild_now) ++refreshes_.rebuilds;
+    if (team_->refilter_now) ++refreshes_.near_refreshes;
+  }
+
+  void refresh_own_near_list(int t) {
+    detail::SpatialShares<S>& shares = team_->shares;
+    shares.near[std::size_t(t)].refilter_from(shares.outer[std::size_t(t)], particles_.positions(),
+                                              shares.moved_begin(t), shares.moved_end(t));
+  }
+
+  // Thread t's part of a rebuild on several threads: the spheres renumbered by cell, the
+  // threads' runs of cells chosen anew, then each thread lists its own pairs.
+  void shared_rebuild(int t) {
+    detail::SpatialShares<S>& shares = team_->shares;
+    {
+      Matrix3X<S>& r = particles_.positions();
+      // Periodic coordinates are folded only here (see rebuild_list).
+      for (Index i = shares.moved_begin(t); i < shares.moved_end(t); ++i) {
+        r(0, i) = granlayer::detail::fold_into_box(r(0, i), slab_.lx);
+        r(1, i) = granlayer::detail::fold_into_box(r(1, i), slab_.ly);
+        shares.cells[std::size_t(i)] = shares.grid.cell_of(r.col(i));
+      }
+    }
+    team_barrier();
+    if (t == 0) {
+      shares.grid.rebuild_from_cells(shares.cells);
+      shares.choose_shares();
+    }
+    team_barrier();
+    const std::span<const Index> source = shares.grid.cell_order();
+    const Index begin = shares.moved_begin(t);
+    const Index end = shares.moved_end(t);
+    team_->scratch.gather_from(particles_, source, begin, end);
+    for (Index k = begin; k < end; ++k) {
+      team_->scratch_order[std::size_t(k)] = shares.order[std::size_t(source[std::size_t(k)])];
+    }
+    team_barrier();
+    if (t == 0) {
+      std::swap(particles_, team_->scratch);
+      std::swap(shares.order, team_->scratch_order);
+      for (std::size_t k = 0; k < shares.order.size(); ++k) {
+        shares.rank[std::size_t(shares.order[k])] = Index(k);
+      }
+      team_->user_view_fresh = false;
+    }
+    team_barrier();
+    VerletList<S>& outer = shares.outer[std::size_t(t)];
+    outer.rebuild_by_rank(particles_.positions(), shares.grid, shares.first_cell[std::size_t(t)],
+                          shares.first_cell[std::size_t(t) + 1], begin, end);
+    if (use_near_) refresh_own_near_list(t);
+    shares.collect_foreign(t, tallies_[std::size_t(t)].flags);
+  }
+
+  // One force evaluation by thread t (see engine/detail/spatial_shares.hpp): the contacts of
+  // its own pairs, a barrier, then its spheres: the other threads' contributions added in
+  // thread order, the plates, the kick.
+  template <bool Record, int Kick>
+  void shared_forces(int t) {
+    detail::SpatialShares<S>& shares = team_->shares;
+    SphereTally& mine = tallies_[std::size_t(t)];
+    const VerletList<S>& list = candidates(t);
+    // The state of the foreign partners was last written by their threads, and their buffer
+    // columns last cleared by them: the lines are in other cores' caches. Asked for all at
+    // once, before the search, their transfers overlap each other and the search.
+    for (const std::int32_t j : shares.foreign[std::size_t(t)]) {
+      prefetch_sphere</*write=*/false>(j);
+      __builtin_prefetch(shares.foreign_force[std::size_t(t)].data() + 3 * j, 1);
+      if constexpr (rotates) __builtin_prefetch(shares.foreign_spin[std::size_t(t)].data() + 3 * j, 1);
+    }
+    mine.touching_pairs = find_touching(list, 0, list.pair_count(), mine.pairs);
+    clear_pair_findings(mine);
     S* a = particles_.forces().data();
     S* alpha = nullptr;
-    if constexpr (rotates) alpha = particles_.torques().data();
-    if (t > 0) {
-      // Zeroed by the sphere phase of the step before, each thread its own spheres.
-      ForceBuffer& buffer = buffers_[std::size_t(t - 1)];
-      a = buffer.force.data();
-      if constexpr (rotates) alpha = buffer.spin_up.data();
+    S* foreign_alpha = nullptr;
+    if constexpr (rotates) {
+      alpha = particles_.torques().data();
+      foreign_alpha = shares.foreign_spin[std::size_t(t)].data();
     }
-    (void)n;
-    std::size_t total = 0;
-    for (const SphereTally& tally : tallies_) total += tally.touching_pairs;
-    const std::size_t begin = total * std::size_t(t) / std::size_t(threads_);
-    const std::size_t end = total * std::size_t(t + 1) / std::size_t(threads_);
-    SphereTally& mine = tallies_[std::size_t(t)];
-    clear_pair_findings(mine);
-    std::size_t offset = 0;  // where list `owner` starts in the concatenation
-    for (int owner = 0; owner < threads_; ++owner) {
-      const std::size_t size = tallies_[std::size_t(owner)].touching_pairs;
-      const std::size_t from = std::max(begin, offset);
-      const std::size_t to = std::min(end, offset + size);
-      if (from < to) {
-        const std::vector<std::int32_t>& found =
-            owner == 0 ? touching_ : buffers_[std::size_t(owner - 1)].touching;
-        apply_pair_kernel<probing>(found.data() + (from - offset), to - from, a, alpha, mine);
+    apply_pair_kernel<probing, /*Shared=*/true>(
+        list, mine.pairs.data(), mine.touching_pairs,
+        {a, alpha, shares.end_of(t), shares.foreign_force[std::size_t(t)].data(), foreign_alpha},
+        mine);
+    team_barrier();
+    // The other threads' contributions to the spheres this thread moves, in thread order;
+    // their buffers are cleared here for the next step. The lines of these spheres were read
+    // by the threads that computed them, and the drift will write them: asked for, for
+    // writing, all at once first (as above).
+    for (int u = 0; u < threads_; ++u) {
+      for (const std::int32_t j : shares.foreign_moved_by(u, t)) {
+        prefetch_sphere</*write=*/true>(j);
+        __builtin_prefetch(shares.foreign_force[std::size_t(u)].data() + 3 * j, 1);
+        if constexpr (rotates) __builtin_prefetch(shares.foreign_spin[std::size_t(u)].data() + 3 * j, 1);
       }
-      offset += size;
     }
+    for (int u = 0; u < threads_; ++u) {
+      Matrix3X<S>& force = shares.foreign_force[std::size_t(u)];
+      for (const std::int32_t j : shares.foreign_moved_by(u, t)) {
+        particles_.forces().col(j) += force.col(j);
+        force.col(j).setZero();
+        if constexpr (rotates) {
+          Matrix3X<S>& spin = shares.foreign_spin[std::size_t(u)];
+          particles_.torques().col(j) += spin.col(j);
+          spin.col(j).setZero();
+        }
+      }
+    }
+    sphere_phase<Record, Kick>(shares.moved_begin(t), shares.moved_end(t), mine, t);
+  }
+
+  // Asks for the cache lines of sphere j's position, velocity and spin.
+  template <bool Write>
+  void prefetch_sphere(Index j) const {
+    __builtin_prefetch(particles_.positions().data() + 3 * j, Write);
+    __builtin_prefetch(particles_.velocities().data() + 3 * j, Write);
+    if constexpr (rotates) __builtin_prefetch(particles_.angular_velocities().data() + 3 * j, Write);
+  }
+
+  // The pairs of all threads' outer lists, joined for the forcing's partner table.
+  void join_shared_pairs() {
+    const Index build = team_->shares.outer[0].builds();
+    if (build == team_->joined_build) return;
+    team_->joined_firsts.clear();
+    team_->joined_seconds.clear();
+    for (const VerletList<S>& list : team_->shares.outer) {
+      team_->joined_firsts.insert(team_->joined_firsts.end(), list.firsts().begin(), list.firsts().end());
+      team_->joined_seconds.insert(team_->joined_seconds.end(), list.seconds().begin(), list.seconds().end());
+    }
+    team_->joined_build = build;
+  }
+
+  // The user's number of the engine's sphere i.
+  [[nodiscard]] Index user_index(Index i) const {
+    return team_ ? team_->shares.order[std::size_t(i)] : i;
   }
 
   // After a force pass: a sphere beyond a plate, or a contact beyond the overlap limit, stops
@@ -1032,23 +1365,11 @@ class TimeSteppedEngine {
     }
   }
 
-  // Spheres [begin, end): the other threads' buffers summed in, the plate forces added, then by
+  // Spheres [begin, end) of thread t, their pair forces summed: the plate forces added, then by
   // `Kick` nothing, half a kick (the end of a run), or a full kick and the next drift with its
   // displacement checks. When `Record`, the work each plate does goes to the tally.
   template <bool Record, int Kick>
-  void sphere_phase(Index begin, Index end, SphereTally& tally) {
-    // The buffers are summed in and cleared for the next step here, where each thread works
-    // on its own spheres, rather than cleared whole by their owners on the critical path.
-    for (ForceBuffer& buffer : buffers_) {
-      particles_.forces().middleCols(begin, end - begin) +=
-          buffer.force.middleCols(begin, end - begin);
-      buffer.force.middleCols(begin, end - begin).setZero();
-      if constexpr (rotates) {
-        particles_.torques().middleCols(begin, end - begin) +=
-            buffer.spin_up.middleCols(begin, end - begin);
-        buffer.spin_up.middleCols(begin, end - begin).setZero();
-      }
-    }
+  void sphere_phase(Index begin, Index end, SphereTally& tally, int t = 0) {
     const Index n = end - begin;
     S* x = particles_.positions().data();
     S* v = particles_.velocities().data();
@@ -1172,7 +1493,7 @@ class TimeSteppedEngine {
         kick_pass(n, v + 3 * begin, a + 3 * begin, w ? w + 3 * begin : nullptr,
                   alpha ? alpha + 3 * begin : nullptr, h, fall);
       } else {
-        const std::array<bool, 2> moved = kick_drift_range(begin, end, h);
+        const std::array<bool, 2> moved = kick_drift_range(begin, end, h, t);
         tally.moved_beyond_skin = moved[0];
         tally.moved_beyond_margin = moved[1];
       }
@@ -1196,12 +1517,14 @@ class TimeSteppedEngine {
   void note_deepest(bool starting) {
     S pair_r2 = std::numeric_limits<S>::infinity();
     std::int32_t pair = -1;
+    int pair_owner = 0;
     S plate_overlap = 0;
     const SphereTally* plate_owner = nullptr;
     for (const SphereTally& tally : tallies_) {
       if (tally.pair_r2 < pair_r2) {
         pair_r2 = tally.pair_r2;
         pair = tally.pair;
+        pair_owner = int(&tally - tallies_.data());
       }
       if (tally.plate_overlap > plate_overlap) {
         plate_overlap = tally.plate_overlap;
@@ -1216,12 +1539,12 @@ class TimeSteppedEngine {
     OverlapRecord<S> found{.depth = depth, .time = time_};
     if (pair_depth >= plate_depth) {
       // The list's pair indices are valid until the next refresh_lists.
-      const Index i = candidates().firsts()[std::size_t(pair)];
-      const Index j = candidates().seconds()[std::size_t(pair)];
+      const Index i = user_index(candidates(pair_owner).firsts()[std::size_t(pair)]);
+      const Index j = user_index(candidates(pair_owner).seconds()[std::size_t(pair)]);
       found.sphere = std::min(i, j);
       found.other = std::max(i, j);
     } else {
-      found.sphere = plate_owner->plate_sphere;
+      found.sphere = user_index(plate_owner->plate_sphere);
       found.plate = plate_owner->plate;
     }
     if (depth > deepest_.depth) deepest_ = found;
@@ -1254,7 +1577,8 @@ class TimeSteppedEngine {
     for (Index i = 0; i < particles_.size(); ++i) {
       const S z = particles_.positions()(2, i);
       if (!(z > bottom && z < bottom + slab_.height)) {
-        throw RuntimeError("granlayer: sphere " + std::to_string(i) + " left the plates at t = " +
+        throw RuntimeError("granlayer: sphere " + std::to_string(user_index(i)) +
+                           " left the plates at t = " +
                            detail::format_value(time_) + " (z = " + detail::format_value(z) +
                            ", plates at " + detail::format_value(bottom) + " and " +
                            detail::format_value(bottom + slab_.height) +
@@ -1283,9 +1607,10 @@ class TimeSteppedEngine {
   GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<lists_partners, detail::ListPartners,
                                                  detail::NoPartners>
       partners_;
-  std::vector<ForceBuffer> buffers_;
   std::vector<SphereTally> tallies_;
   std::vector<std::int32_t> touching_;  // scratch: the listed pairs in contact this step
+  // On several threads: the team's state (Team above), on the heap.
+  detail::Boxed<Team> team_;
   OverlapRecord<S> deepest_{};
   S dt_ = 0;
   S time_ = 0;

@@ -93,12 +93,62 @@ class CellGrid {
   void rebuild(const Matrix3X<S>& positions) {
     const Index n = positions.cols();
     cell_of_particle_.resize(static_cast<std::size_t>(n));
-    std::fill(cell_start_.begin(), cell_start_.end(), Index(0));
     for (Index i = 0; i < n; ++i) {
-      const Index c = cell_of(positions.col(i));
-      cell_of_particle_[static_cast<std::size_t>(i)] = c;
-      ++cell_start_[static_cast<std::size_t>(c) + 1];
+      cell_of_particle_[static_cast<std::size_t>(i)] = cell_of(positions.col(i));
     }
+    sort_into_cells();
+  }
+
+  /// The same as rebuild, from the cells the caller found: `cells[i]` is cell_of(position of
+  /// particle i), each in [0, cell_count()). Lets threads find the cells of their own particles
+  /// in parallel; the counting sort that follows is integer work alone.
+  void rebuild_from_cells(std::span<const Index> cells) {
+    cell_of_particle_.assign(cells.begin(), cells.end());
+    sort_into_cells();
+  }
+
+  /// Every particle, grouped by cell in increasing cell index (in increasing particle index
+  /// within a cell): the order in which particles renumbered by cell are numbered, so that
+  /// particle cell_order()[k] becomes particle k.
+  [[nodiscard]] std::span<const Index> cell_order() const { return sorted_; }
+
+  /// Where the particles of `cell` begin in cell_order() (cell_count() gives the end of the
+  /// last).
+  [[nodiscard]] Index first_in(Index cell) const {
+    return cell_start_[static_cast<std::size_t>(cell)];
+  }
+
+  /// Calls `f(a, b)`, a < b, once for every unordered pair of distinct particles in the same or
+  /// adjacent cells whose lower-indexed cell is in [first_cell, end_cell), with the particles
+  /// named by their rank in cell_order(), not by their index. Cells are visited in order, so
+  /// `a` is always a particle of the range's cells, and the ranges of disjoint cell ranges
+  /// together list every pair once: threads that own runs of cells list their own pairs.
+  template <class F>
+  void for_each_candidate_pair_by_rank(Index first_cell, Index end_cell, F&& f) const {
+    for (Index c = first_cell; c < end_cell; ++c) {
+      const Index here_begin = cell_start_[static_cast<std::size_t>(c)];
+      const Index here_end = cell_start_[static_cast<std::size_t>(c) + 1];
+      for (Index a = here_begin; a < here_end; ++a) {
+        for (Index b = a + 1; b < here_end; ++b) f(a, b);
+      }
+      for (Index k = forward_start_[static_cast<std::size_t>(c)];
+           k < forward_start_[static_cast<std::size_t>(c) + 1]; ++k) {
+        const auto there = static_cast<std::size_t>(forward_[static_cast<std::size_t>(k)]);
+        const Index there_begin = cell_start_[there];
+        const Index there_end = cell_start_[there + 1];
+        for (Index a = here_begin; a < here_end; ++a) {
+          for (Index b = there_begin; b < there_end; ++b) f(a, b);
+        }
+      }
+    }
+  }
+
+ private:
+  // The counting sort of rebuild, from cell_of_particle_.
+  void sort_into_cells() {
+    const auto n = static_cast<Index>(cell_of_particle_.size());
+    std::fill(cell_start_.begin(), cell_start_.end(), Index(0));
+    for (const Index c : cell_of_particle_) ++cell_start_[static_cast<std::size_t>(c) + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     sorted_.resize(static_cast<std::size_t>(n));
     fill_cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
@@ -107,6 +157,8 @@ class CellGrid {
       sorted_[static_cast<std::size_t>(fill_cursor_[c]++)] = i;
     }
   }
+
+ public:
 
   /// Index of the cell that contains point `p` (folded into the box along periodic axes; along a
   /// bounded axis a point just outside the walls counts in the nearest cell).
@@ -166,10 +218,12 @@ class CellGrid {
 
   /// Number of calls `for_each_candidate_pair` makes after the last rebuild (O(cells)): a
   /// bound for buffers filled without a capacity check.
-  [[nodiscard]] Index candidate_pair_count() const {
+  [[nodiscard]] Index candidate_pair_count() const { return candidate_pair_count(0, cell_count()); }
+
+  /// The same for `for_each_candidate_pair_by_rank(first_cell, end_cell, f)`.
+  [[nodiscard]] Index candidate_pair_count(Index first_cell, Index end_cell) const {
     Index total = 0;
-    const Index cells = cell_count();
-    for (Index c = 0; c < cells; ++c) {
+    for (Index c = first_cell; c < end_cell; ++c) {
       const Index here = Index(particles_in(c).size());
       Index there = 0;
       for (Index k = forward_start_[static_cast<std::size_t>(c)];

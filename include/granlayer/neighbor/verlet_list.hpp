@@ -9,8 +9,8 @@
 /// the separation; positions must therefore not be wrapped between rebuilds.
 
 #include <algorithm>
-#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -51,16 +51,46 @@ class VerletList {
   void rebuild(const Matrix3X<S>& positions) {
     grid_.rebuild(positions);
     reference_ = positions;
+    fill_pairs(positions.data(), grid_.candidate_pair_count(),
+               [&](auto&& pair) { grid_.for_each_candidate_pair(pair); });
+  }
+
+  /// Lists the pairs whose lower-numbered sphere lies in cells [first_cell, end_cell) of
+  /// `grid`, for spheres numbered in grid's cell order: `positions` are those grid was last
+  /// rebuilt on, renumbered so that sphere grid.cell_order()[k] is now sphere k. In pair
+  /// (i, j), i is in the range and j > i. Lists of disjoint cell ranges together hold every
+  /// pair once, each built by the thread that owns the range. `grid`'s cells must be at least
+  /// this list's range long (RuntimeError otherwise). Only spheres [keep_begin, keep_end) get
+  /// their reference positions (see refilter_from).
+  void rebuild_by_rank(const Matrix3X<S>& positions, const CellGrid<S>& grid, Index first_cell,
+                       Index end_cell, Index keep_begin, Index keep_end) {
+    const S range = std::sqrt(range2_);
+    for (int axis = 0; axis < 3; ++axis) {
+      // One cell along an axis has no neighbour to miss.
+      if (grid.counts()[axis] > 1 && grid.cell_lengths()[axis] < range) {
+        throw RuntimeError("granlayer: VerletList::rebuild_by_rank was given cells shorter than "
+                           "its range");
+      }
+    }
+    keep_reference(positions, keep_begin, keep_end);
+    fill_pairs(positions.data(), grid.candidate_pair_count(first_cell, end_cell),
+               [&](auto&& pair) { grid.for_each_candidate_pair_by_rank(first_cell, end_cell, pair); });
+  }
+
+ private:
+  // The pairs within range among those `visit(f)` calls f(i, j) for (at most `bound` of
+  // them), unshifted ones first.
+  template <class Visit>
+  void fill_pairs(const S* x, Index bound_pairs, Visit&& visit) {
     // Sized for every candidate, then filled without a branch on the distance (about one
     // candidate in three is kept, at random: a branch would be mispredicted often) and cut to
     // what was kept. The vectors keep their capacity, so in steady state nothing is allocated.
-    const auto bound = static_cast<std::size_t>(grid_.candidate_pair_count());
+    const auto bound = static_cast<std::size_t>(bound_pairs);
     firsts_.resize(bound);
     seconds_.resize(bound);
     shifted_.clear();
     std::int32_t* first = firsts_.data();
     std::int32_t* second = seconds_.data();
-    const S* x = positions.data();
     // Local copies: the rare push_back below is a call, after which members would be reloaded.
     const S range2 = range2_;
     const std::array<S, 3> length{lengths_[0], lengths_[1], lengths_[2]};
@@ -69,7 +99,7 @@ class VerletList {
     // Pairs come out cell by cell, so neighbouring entries touch neighbouring spheres. Pairs
     // seen through no periodic image go first, so the force loop can skip the shift for them;
     // the others (only across the box's faces: a well-predicted branch) are set aside.
-    grid_.for_each_candidate_pair([&](Index i, Index j) {
+    visit([&](Index i, Index j) {
       S d[3];
       int code = 0;
       for (int axis = 0; axis < 3; ++axis) {
@@ -108,14 +138,14 @@ class VerletList {
     ++builds_;
   }
 
+ public:
+
   /// Lists the pairs of `outer` (a list with at least this list's range) that are within this
   /// list's range now: much cheaper than a rebuild from cells. Valid as long as `outer` is: a
   /// pair missing from `outer` cannot come within the cutoff before `outer` needs a rebuild.
   /// `threads` > 1 (with OpenMP) splits the work: each thread compacts an equal run of `outer`.
   void rebuild_from(const VerletList& outer, const Matrix3X<S>& positions, int threads = 1) {
     reference_ = positions;
-    const std::size_t total = outer.firsts_.size();
-    const auto plain = static_cast<std::size_t>(outer.unshifted_count_);
 #if defined(_OPENMP)
     if (threads > 1) {
       rebuild_from_in_parallel(outer, positions, threads);
@@ -125,20 +155,17 @@ class VerletList {
 #else
     (void)threads;
 #endif
-    firsts_.resize(total);
-    seconds_.resize(total);
-    shift_codes_.resize(total);
-    std::size_t kept =
-        compact</*shifted=*/false>(outer, positions.data(), 0, plain, firsts_.data(),
-                                   seconds_.data(), shift_codes_.data());
-    unshifted_count_ = Index(kept);
-    kept += compact</*shifted=*/true>(outer, positions.data(), plain, total,
-                                      firsts_.data() + kept, seconds_.data() + kept,
-                                      shift_codes_.data() + kept);
-    firsts_.resize(kept);
-    seconds_.resize(kept);
-    shift_codes_.resize(kept);
-    ++builds_;
+    compact_all(outer, positions);
+  }
+
+  /// rebuild_from on one thread, with reference positions for spheres [keep_begin, keep_end)
+  /// only: the others' stay as they were. A thread that checks the displacements of its own
+  /// spheres needs no more, and copying the others' would pull their cache lines away from the
+  /// threads that move them.
+  void refilter_from(const VerletList& outer, const Matrix3X<S>& positions, Index keep_begin,
+                     Index keep_end) {
+    keep_reference(positions, keep_begin, keep_end);
+    compact_all(outer, positions);
   }
 
   /// True when some sphere has moved more than half the skin since the last rebuild (the
@@ -190,6 +217,31 @@ class VerletList {
   [[nodiscard]] Index builds() const { return builds_; }
 
  private:
+  // The pairs of `outer` within range now, unshifted ones first, on this thread.
+  void compact_all(const VerletList& outer, const Matrix3X<S>& positions) {
+    const std::size_t total = outer.firsts_.size();
+    const auto plain = static_cast<std::size_t>(outer.unshifted_count_);
+    firsts_.resize(total);
+    seconds_.resize(total);
+    shift_codes_.resize(total);
+    std::size_t kept =
+        compact</*shifted=*/false>(outer, positions.data(), 0, plain, firsts_.data(),
+                                   seconds_.data(), shift_codes_.data());
+    unshifted_count_ = Index(kept);
+    kept += compact</*shifted=*/true>(outer, positions.data(), plain, total,
+                                      firsts_.data() + kept, seconds_.data() + kept,
+                                      shift_codes_.data() + kept);
+    firsts_.resize(kept);
+    seconds_.resize(kept);
+    shift_codes_.resize(kept);
+    ++builds_;
+  }
+
+  void keep_reference(const Matrix3X<S>& positions, Index begin, Index end) {
+    if (reference_.cols() != positions.cols()) reference_.setZero(3, positions.cols());
+    reference_.middleCols(begin, end - begin) = positions.middleCols(begin, end - begin);
+  }
+
   // The pairs of outer's entries [begin, end) within range now, written to `first`, `second`
   // and `code`; returns how many. Branch-free compaction: each pair is written, and kept by
   // advancing the cursor. Raw pointers, and values read before anything is written: through the

@@ -4,7 +4,9 @@
 
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <tuple>
+#include <utility>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -75,6 +77,14 @@ class ParticleStore {
     std::apply([&](auto&... column) { (column.col(i).swap(column.col(j)), ...); }, columns_);
   }
 
+  /// Particle k of this store becomes particle `source[k]` of `from`, every field, for k in
+  /// [begin, end): a renumbering when `source` is a permutation. `from` is another store of the
+  /// same size; disjoint ranges may be filled by different threads.
+  void gather_from(const ParticleStore& from, std::span<const Index> source, Index begin,
+                   Index end) {
+    gather_columns(from, source, begin, end, std::index_sequence_for<Fields...>{});
+  }
+
   /// All columns of field `F` (3 × N, or 1 × N for a scalar field). Several fields share a
   /// column type, so they are looked up by position in `Fields...`, not by type.
   template <class F>
@@ -125,6 +135,20 @@ class ParticleStore {
     std::size_t found = 0;
     ((std::is_same_v<F, Fields> ? (found = index, ++index) : ++index), ...);
     return found;
+  }
+
+  template <std::size_t... Is>
+  void gather_columns(const ParticleStore& from, std::span<const Index> source, Index begin,
+                      Index end, std::index_sequence<Is...>) {
+    (gather_column(std::get<Is>(columns_), std::get<Is>(from.columns_), source, begin, end), ...);
+  }
+
+  template <class Column>
+  static void gather_column(Column& to, const Column& from, std::span<const Index> source,
+                            Index begin, Index end) {
+    for (Index k = begin; k < end; ++k) {
+      to.col(k) = from.col(source[static_cast<std::size_t>(k)]);
+    }
   }
 
   template <class Column>
