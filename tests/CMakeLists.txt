@@ -8,11 +8,17 @@ function(granlayer_test_executable name label)
     Catch2::Catch2WithMain)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   # Threads that wait by spinning starve each other when tests run side by side on few cores.
-  catch_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+  # `--warn NoTests` fails a test whose name Catch cannot match (a ';' in a name splits it
+  # for CTest), instead of passing it with nothing run.
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoTests
+    PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endfunction()
 
 file(GLOB unit_sources CONFIGURE_DEPENDS unit/*.cpp)
 granlayer_test_executable(granlayer_unit_tests unit ${unit_sources})
+# The spinning barrier's test starts its own threads.
+find_package(Threads REQUIRED)
+target_link_libraries(granlayer_unit_tests PRIVATE Threads::Threads)
 
 file(GLOB static_sources CONFIGURE_DEPENDS static/*.cpp)
 granlayer_test_executable(granlayer_static_tests static ${static_sources})

@@ -60,7 +60,8 @@ TimeSteppedEngine<KickedGas<Rule>> kicked_gas(TimedKickOptions kicks, std::uint6
 // side × side spheres at rest on a square grid `spacing` σ apart, midway between the plates:
 // spacing > 1 and short runs keep every sphere out of contact, so only the kicks act.
 template <class Rule>
-TimeSteppedEngine<KickedGas<Rule>> resting_grid(Index side, double spacing, TimedKickOptions kicks) {
+TimeSteppedEngine<KickedGas<Rule>> resting_grid(Index side, double spacing, TimedKickOptions kicks,
+                                                int threads = 1) {
   const double l = double(side) * spacing * sigma;
   const Slab<> slab{.lx = l, .ly = l, .height = 1.75 * sigma, .diameter = sigma};
   SoftSphereStore<> store(side * side);
@@ -71,8 +72,8 @@ TimeSteppedEngine<KickedGas<Rule>> resting_grid(Index side, double spacing, Time
     }
   }
   store.velocities().setZero();
-  return TimeSteppedEngine<KickedGas<Rule>>(store, slab, paper_smooth(), {}, {}, {}, {},
-                                            TimedKicks<Rule>(kicks), 11);
+  return TimeSteppedEngine<KickedGas<Rule>>(store, slab, paper_smooth(), {.threads = threads}, {},
+                                            {}, {}, TimedKicks<Rule>(kicks), 11);
 }
 
 double total_energy(const auto& engine) {
@@ -155,19 +156,21 @@ TEST_CASE("A pair kick puts in 3 kick² on average, all of it into the accounts"
   CHECK_THAT(accounts.injected_by_kicks / kicks, WithinAbs(3 * kick * kick, 4 * error));
 }
 
-TEST_CASE("Local kick partners are neighbours in the Verlet list; global ones need not be",
+TEST_CASE("Local kick partners are neighbours in the Verlet list, global ones need not be",
           "[kicks][soft]") {
   // 144 spheres at rest 1.2σ apart (periodic): each listed with its four nearest, within
   // (1 + skin) σ = 1.3σ, and touching none. 0.7 pair kicks per step: none or one per step, so
   // the spheres whose velocity a step changed are its kicked pair.
   const double rate = 0.7 / (144 * paper_dt());
-  const auto kicked_pairs = [&](auto engine) {
+  // The pairs are those of a one-thread twin's list: on several threads each thread lists
+  // its own pairs, of spheres it has renumbered.
+  const auto kicked_pairs = [&](auto engine, const auto& twin) {
     std::set<std::pair<Index, Index>> listed;
-    engine.neighbor_list().for_each_pair(engine.particles().positions(),
-                                         [&](Index i, Index j, const Vec3<double>&) {
-                                           listed.insert({std::min(i, j), std::max(i, j)});
-                                         });
-    const Index builds = engine.neighbor_list().builds();
+    twin.neighbor_list().for_each_pair(twin.particles().positions(),
+                                       [&](Index i, Index j, const Vec3<double>&) {
+                                         listed.insert({std::min(i, j), std::max(i, j)});
+                                       });
+    const Index builds = engine.list_refreshes().rebuilds;
     std::vector<bool> found;
     for (int step = 0; step < 400; ++step) {
       const Matrix3X<double> before = engine.particles().velocities();
@@ -182,16 +185,20 @@ TEST_CASE("Local kick partners are neighbours in the Verlet list; global ones ne
       if (changed.size() == 2) found.push_back(listed.count({changed[0], changed[1]}) == 1);
     }
     // The list stood still (it is the one read above).
-    REQUIRE(engine.neighbor_list().builds() == builds);
+    REQUIRE(engine.list_refreshes().rebuilds == builds);
     return found;
   };
-  const std::vector<bool> local =
-      kicked_pairs(resting_grid<LocalKick>(12, 1.2, {.kick = 0.001, .rate = rate}));
-  const std::vector<bool> global =
-      kicked_pairs(resting_grid<GlobalKick>(12, 1.2, {.kick = 0.001, .rate = rate}));
+  const TimedKickOptions kicks{.kick = 0.001, .rate = rate};
+  const auto twin = resting_grid<LocalKick>(12, 1.2, kicks);
+  const std::vector<bool> local = kicked_pairs(resting_grid<LocalKick>(12, 1.2, kicks), twin);
+  const std::vector<bool> global = kicked_pairs(resting_grid<GlobalKick>(12, 1.2, kicks), twin);
+  const std::vector<bool> local_two =
+      kicked_pairs(resting_grid<LocalKick>(12, 1.2, kicks, /*threads=*/2), twin);
   REQUIRE(local.size() > 250);
   REQUIRE(global.size() > 250);
+  REQUIRE(local_two.size() > 250);
   CHECK(std::count(local.begin(), local.end(), true) == std::ptrdiff_t(local.size()));
+  CHECK(std::count(local_two.begin(), local_two.end(), true) == std::ptrdiff_t(local_two.size()));
   // A global pair is listed with probability 4/143: far fewer than all (the check can fail).
   CHECK(std::count(global.begin(), global.end(), true) < std::ptrdiff_t(global.size() / 5));
 }

@@ -262,20 +262,60 @@ TEST_CASE("Sphere–sphere forces conserve horizontal momentum") {
 }
 
 TEST_CASE("Results do not depend on the thread count beyond rounding") {
+  // Several threads renumber the spheres at every list rebuild and sum the forces in another
+  // order; particles() shows them in the order given. 400 steps take the layer through
+  // several rebuilds.
   auto one = vibrated_layer(50.0, 1);
-  auto two = vibrated_layer(50.0, 2);
-#if defined(_OPENMP)
-  REQUIRE(two.threads() == 2);
-#else
-  WARN("built without OpenMP: both runs use one thread");
-#endif
   one.run(400);
-  two.run(400);
-  const double difference =
-      (one.particles().positions() - two.particles().positions()).cwiseAbs().maxCoeff();
-  CHECK(difference < 1e-9 * sigma);
-  CHECK_THAT(two.energy_accounts().plate_work[0],
-             WithinRel(one.energy_accounts().plate_work[0], 1e-9));
+  REQUIRE(one.list_refreshes().rebuilds > 2);
+  for (const int threads : {2, 3}) {
+    INFO("threads = " << threads);
+    auto many = vibrated_layer(50.0, threads);
+#if defined(_OPENMP)
+    REQUIRE(many.threads() == threads);
+#else
+    WARN("built without OpenMP: both runs use one thread");
+#endif
+    many.run(400);
+    CHECK(many.list_refreshes().rebuilds == one.list_refreshes().rebuilds);
+    const double difference =
+        (one.particles().positions() - many.particles().positions()).cwiseAbs().maxCoeff();
+    CHECK(difference < 1e-9 * sigma);
+    const double spin_difference =
+        (one.particles().angular_velocities() - many.particles().angular_velocities())
+            .cwiseAbs()
+            .maxCoeff();
+    CHECK(spin_difference < 1e-6 * one.particles().angular_velocities().cwiseAbs().maxCoeff());
+    CHECK_THAT(many.energy_accounts().plate_work[0],
+               WithinRel(one.energy_accounts().plate_work[0], 1e-9));
+    CHECK_THAT(many.pair_elastic_energy(), WithinRel(one.pair_elastic_energy(), 1e-6));
+  }
+}
+
+TEST_CASE("On several threads the engine shows the spheres in the order they were given") {
+  const Slab<> slab = small_slab(16.0);
+  Random random(21);
+  RoughSphereStore<> store(150);
+  store.positions() = lattice_placement(slab, 150, random);
+  thermal_velocities(store.velocities(), 1e-4, random);
+  const auto engine_on = [&](int threads) {
+    return TimeSteppedEngine<Probed>(store, slab, SpringDashpot<>::paper(),
+                                     {.threads = threads},
+                                     VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80));
+  };
+  auto one = engine_on(1);
+  auto two = engine_on(2);
+  CHECK_NOTHROW(one.neighbor_list());
+#if defined(_OPENMP)
+  // Renumbered by cell inside, the same spheres outside.
+  CHECK((two.particles().positions() == store.positions()));
+  CHECK((two.particles().velocities() == store.velocities()));
+  // The threads' lists together hold the one list's pairs.
+  CHECK(two.listed_pairs() == one.listed_pairs());
+  CHECK_THROWS_AS(two.neighbor_list(), RuntimeError);
+#else
+  WARN("built without OpenMP: one thread only");
+#endif
 }
 
 TEST_CASE("Bad soft-sphere settings are refused by name") {

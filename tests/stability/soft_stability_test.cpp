@@ -581,6 +581,28 @@ TEST_CASE("A sphere pushed through a plate stops the run with the time and the s
   }
 }
 
+TEST_CASE("On several threads an escaping sphere is named by the user's number") {
+  // The spheres are renumbered by cell inside the engine; the message must name the sphere
+  // the user gave, here the 38th of a lattice of 150, pushed through the bottom plate.
+  const Slab<> slab = square_slab(16);
+  Random random(21);
+  SoftSphereStore<> store(150);
+  store.positions() = lattice_placement(slab, 150, random);
+  store.velocities().col(37) << 0, 0, -1e3;
+  const auto law = SpringDashpot<>::paper();
+  const SmoothSpringDashpot<> smooth{.sphere = law.sphere, .plate = law.plate};
+  for (const int threads : {1, 2}) {
+    INFO("threads = " << threads);
+    TimeSteppedEngine<SmoothFree> engine(store, slab, smooth, {.threads = threads});
+    try {
+      engine.run(100);
+      FAIL("the sphere went through the plate silently");
+    } catch (const RuntimeError& error) {
+      CHECK_THAT(std::string(error.what()), Contains("sphere 37 left the plates"));
+    }
+  }
+}
+
 TEST_CASE("A two-layer stack at rest under gravity stays at rest, with the static overlaps") {
   // The densest bilayer of the slab (2□, docs on close packing): a square layer at spacing σ on
   // the bottom plate and a second in its hollows, centres σ/√2 higher, so the top reaches

@@ -210,3 +210,35 @@ TEST_CASE("rebuild after motion and after a change of particle count", "[cell_gr
   for (Index c = 0; c < grid.cell_count(); ++c) total += Index(grid.particles_in(c).size());
   CHECK(total == 200);
 }
+
+TEST_CASE("pairs by rank over runs of cells are the candidate pairs, renumbered", "[cell_grid]") {
+  Random random(17);
+  const Slab<> slab{.lx = 9.0, .ly = 7.0, .height = 1.75};
+  const Matrix3X<double> p = uniform_points(slab, 130, random);
+  CellGrid<> grid(slab, 1.2);
+  grid.rebuild(p);
+  PairSet candidates;
+  grid.for_each_candidate_pair([&](Index i, Index j) {
+    const auto key = std::minmax(i, j);
+    candidates.insert({key.first, key.second});
+  });
+  const auto order = grid.cell_order();
+  const Index cells = grid.cell_count();
+  PairSet by_rank;
+  Index calls = 0;
+  Index counted = 0;
+  for (const auto& [first, end] : {std::pair<Index, Index>{0, 5}, {5, cells / 2}, {cells / 2, cells}}) {
+    counted += grid.candidate_pair_count(first, end);
+    grid.for_each_candidate_pair_by_rank(first, end, [&](Index a, Index b) {
+      ++calls;
+      CHECK(a < b);
+      CHECK(a >= grid.first_in(first));  // the lower rank is in the run's own cells
+      CHECK((end == cells || a < grid.first_in(end)));
+      const auto key = std::minmax(order[std::size_t(a)], order[std::size_t(b)]);
+      CHECK(by_rank.insert({key.first, key.second}).second);
+    });
+  }
+  CHECK(by_rank == candidates);
+  CHECK(calls == grid.candidate_pair_count());
+  CHECK(counted == calls);
+}

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <vector>
+
 #include "granlayer/core/error.hpp"
 #include "granlayer/store/particle_store.hpp"
 
@@ -59,4 +61,28 @@ TEST_CASE("bytes per particle count exactly the listed fields", "[store]") {
   STATIC_REQUIRE(HardSphereStore<float>::bytes_per_particle == 6 * sizeof(float));
   STATIC_REQUIRE(RoughSphereStore<double>::bytes_per_particle == 15 * sizeof(double));
   STATIC_REQUIRE(ParticleStore<double, field::Position>::bytes_per_particle == 3 * sizeof(double));
+}
+
+TEST_CASE("gather_from renumbers every field, range by range", "[store]") {
+  RoughSphereStore<double> from(4);
+  for (Index i = 0; i < 4; ++i) {
+    from.positions().col(i).setConstant(double(i));
+    from.velocities().col(i).setConstant(10.0 + double(i));
+    from.angular_velocities().col(i).setConstant(20.0 + double(i));
+    from.forces().col(i).setConstant(30.0 + double(i));
+    from.torques().col(i).setConstant(40.0 + double(i));
+  }
+  const std::vector<Index> source{2, 0, 3, 1};
+  RoughSphereStore<double> to(4);
+  // Two disjoint ranges, as two threads fill them.
+  to.gather_from(from, source, 0, 1);
+  to.gather_from(from, source, 1, 4);
+  for (Index k = 0; k < 4; ++k) {
+    const double i = double(source[std::size_t(k)]);
+    CHECK(to.positions().col(k).isApproxToConstant(i));
+    CHECK(to.velocities().col(k).isApproxToConstant(10.0 + i));
+    CHECK(to.angular_velocities().col(k).isApproxToConstant(20.0 + i));
+    CHECK(to.forces().col(k).isApproxToConstant(30.0 + i));
+    CHECK(to.torques().col(k).isApproxToConstant(40.0 + i));
+  }
 }

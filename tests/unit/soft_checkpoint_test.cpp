@@ -105,6 +105,17 @@ TEST_CASE("a restarted soft-sphere run continues bit for bit", "[checkpoint]") {
     TimeSteppedEngine<SmoothTotals> engine(store, slab, {.sphere = paper.sphere, .plate = paper.plate});
     check_restart_is_exact(engine, "smooth");
   }
+  SECTION("vibrated rough spheres with an energy map, on two threads") {
+    // The spheres are renumbered at every list rebuild (1234 steps hold several): the order,
+    // the threads' shares and their lists are state too.
+    RoughSphereStore<> store(100);
+    store.positions() = lattice_placement(slab, 100, random);
+    thermal_velocities(store.velocities(), 1e-4, random);
+    TimeSteppedEngine<Mapped> engine(store, slab, SpringDashpot<>::paper(), {.threads = 2},
+                                     VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
+                                     PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
+    check_restart_is_exact(engine, "vibrated_two_threads");
+  }
   // 200 spheres (ρ = 0.79): the lattice start lists neighbours for the local kicks.
   const auto kicked_store = [&](auto store) {
     store.positions() = lattice_placement(slab, 200, random);

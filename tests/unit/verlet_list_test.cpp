@@ -1,11 +1,13 @@
 // The soft engine's Verlet list against an O(N²) search, around the cell-size and periodic
-// boundaries, and its near list filtered from it.
+// boundaries, its near list filtered from it, and the lists threads build of their own cells.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <set>
 #include <utility>
+#include <vector>
 
+#include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/geometry/slab.hpp"
 #include "granlayer/neighbor/verlet_list.hpp"
@@ -116,4 +118,76 @@ TEST_CASE("The near list filtered by several threads is the one-thread list") {
     CHECK(std::equal(many.shift_codes().begin(), many.shift_codes().end(),
                      one.shift_codes().begin()));
   }
+}
+
+TEST_CASE("Lists of disjoint cell runs, spheres renumbered by cell, hold every pair once") {
+  Random random(31);
+  const Slab<> slab{.lx = 10.0, .ly = 8.5, .height = 1.75};
+  const Matrix3X<double> r = scatter(slab, 160, random);
+  const double skin = 0.3;
+  CellGrid<> grid(slab, 1.0 + skin);
+  grid.rebuild(r);
+  const auto order = grid.cell_order();
+  Matrix3X<double> renumbered(3, r.cols());
+  for (Index k = 0; k < r.cols(); ++k) renumbered.col(k) = r.col(order[std::size_t(k)]);
+  // Three runs of cells, as three threads would own them.
+  const Index cells = grid.cell_count();
+  const std::vector<Index> runs{0, cells / 3, 2 * cells / 3, cells};
+  PairSet joined;
+  Index total = 0;
+  for (std::size_t t = 0; t + 1 < runs.size(); ++t) {
+    const Index own_begin = runs[t] < cells ? grid.first_in(runs[t]) : r.cols();
+    const Index own_end = runs[t + 1] < cells ? grid.first_in(runs[t + 1]) : r.cols();
+    VerletList<> list(slab, 1.0, skin);
+    list.rebuild_by_rank(renumbered, grid, runs[t], runs[t + 1], own_begin, own_end);
+    total += list.pair_count();
+    for (std::size_t k = 0; k < list.firsts().size(); ++k) {
+      const Index i = list.firsts()[k];
+      const Index j = list.seconds()[k];
+      // The lower-numbered sphere is the run's own.
+      CHECK(i < j);
+      CHECK(i >= own_begin);
+      CHECK(i < own_end);
+    }
+    for (const auto& [i, j] : listed(list, slab, renumbered)) {
+      const auto key = std::minmax(order[std::size_t(i)], order[std::size_t(j)]);
+      CHECK(joined.insert({key.first, key.second}).second);  // in one run's list only
+    }
+    // Only the run's own spheres got reference positions.
+    for (Index k = 0; k < r.cols(); ++k) {
+      const bool own = k >= own_begin && k < own_end;
+      CHECK((list.reference_positions().col(k) == renumbered.col(k)) == own);
+    }
+  }
+  CHECK(joined == brute_force(slab, r, 1.0 + skin));
+  CHECK(total == Index(joined.size()));
+}
+
+TEST_CASE("A list refuses cells shorter than its range") {
+  const Slab<> slab{.lx = 10.0, .ly = 10.0, .height = 1.75};
+  Random random(3);
+  const Matrix3X<double> r = scatter(slab, 40, random);
+  CellGrid<> grid(slab, 1.0);
+  grid.rebuild(r);
+  VerletList<> list(slab, 1.0, 0.3);
+  CHECK_THROWS_AS(list.rebuild_by_rank(r, grid, 0, grid.cell_count(), 0, r.cols()),
+                  RuntimeError);
+}
+
+TEST_CASE("The near list refiltered for a range equals the full refilter there") {
+  Random random(8);
+  const Slab<> slab{.lx = 9.0, .ly = 9.0, .height = 1.75};
+  const Matrix3X<double> r = scatter(slab, 120, random);
+  VerletList<> outer(slab, 1.0, 0.5);
+  outer.rebuild(r);
+  VerletList<> full(slab, 1.0, 0.1);
+  full.rebuild_from(outer, r);
+  VerletList<> part(slab, 1.0, 0.1);
+  part.refilter_from(outer, r, 40, 80);
+  CHECK(std::equal(part.firsts().begin(), part.firsts().end(), full.firsts().begin(),
+                   full.firsts().end()));
+  CHECK(std::equal(part.seconds().begin(), part.seconds().end(), full.seconds().begin(),
+                   full.seconds().end()));
+  CHECK((part.reference_positions().middleCols(40, 40) == r.middleCols(40, 40)));
+  CHECK(part.reference_positions().leftCols(40).isZero());
 }
