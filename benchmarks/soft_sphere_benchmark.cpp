@@ -126,7 +126,7 @@ BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoSpin)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoRotation)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoGravityScene)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, WithTotals)->Arg(1)->UseRealTime();
-BENCHMARK_TEMPLATE(BM_TimeStepped_Step, WithMap)->Arg(1)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_TimeStepped_Step, WithMap)->Arg(1)->Arg(2)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, GlobalKicks)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, LocalKicks)->Arg(1)->UseRealTime();
 

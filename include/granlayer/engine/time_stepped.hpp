@@ -1462,7 +1462,9 @@ class TimeSteppedEngine {
         }
         const S done = p * dt_;
         work[plate] += done;
-        if (threads_ == 1) {
+        // Thread 0 hands its own to the probe at once, the others' wait for it (in thread
+        // order, after the step), since no probe is required to take calls from two threads.
+        if (t == 0) {
           probe_.add_plate_work(Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done);
         } else {
           tally.records.push_back({Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done});
