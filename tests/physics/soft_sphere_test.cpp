@@ -292,6 +292,38 @@ TEST_CASE("Results do not depend on the thread count beyond rounding") {
   }
 }
 
+TEST_CASE("The energy map does not depend on the thread count beyond rounding") {
+  // On several threads each feeds a copy of the map, added in after the run.
+  struct Mapped : SoftSpherePolicies<> {
+    using probe = PlateWorkMap<>;
+  };
+  const Slab<> slab = small_slab(16.0);
+  const auto map_on = [&](int threads) {
+    Random random(21);
+    RoughSphereStore<> store(150);
+    store.positions() = lattice_placement(slab, 150, random);
+    thermal_velocities(store.velocities(), 1e-4, random);
+    TimeSteppedEngine<Mapped> engine(store, slab, SpringDashpot<>::paper(), {.threads = threads},
+                                     VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
+                                     PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
+    engine.run(600);
+    return engine.probe();
+  };
+  const PlateWorkMap<> one = map_on(1);
+  const PlateWorkMap<> two = map_on(2);
+  REQUIRE(one.totals().work(0) > 0);
+  double largest = 0;
+  double difference = 0;
+  for (Index bin = 0; bin < one.bins().count(); ++bin) {
+    largest = std::max(largest, std::abs(one.power_per_area(bin)));
+    difference = std::max(difference, std::abs(one.power_per_area(bin) - two.power_per_area(bin)));
+  }
+  CHECK(largest > 0);
+  CHECK(difference < 1e-9 * largest);
+  CHECK_THAT(two.totals().work(0), WithinRel(one.totals().work(0), 1e-9));
+  CHECK(two.totals().elapsed() == one.totals().elapsed());
+}
+
 TEST_CASE("On several threads the engine shows the spheres in the order they were given") {
   const Slab<> slab = small_slab(16.0);
   Random random(21);

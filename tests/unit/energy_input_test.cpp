@@ -69,3 +69,27 @@ TEST_CASE("Vibrated plates follow A sin(2πνt), set by amplitude or by Γ") {
   CHECK_THROWS_AS((VibratedPlates<>{.amplitude = -1.0, .frequency = 60.0}.validate()),
                   ParameterError);
 }
+
+TEST_CASE("A map fed by two copies and joined equals one fed everything") {
+  const XYBins<> bins(4.0, 3.0, 0.5);
+  PlateWorkMap<> whole(bins);
+  PlateWorkMap<> first(bins);
+  PlateWorkMap<> second(bins);
+  // Works that are sums of powers of two: the joined sums are exact whatever the order.
+  const Vec3<double> where[4] = {{0.2, 0.3, 0}, {3.9, 2.9, 0}, {1.7, 0.1, 0}, {0.2, 0.4, 0}};
+  for (int k = 0; k < 4; ++k) {
+    const double work = 0.25 * (k + 1);
+    whole.add_plate_work(where[k], k % 2, work);
+    (k < 2 ? first : second).add_plate_work(where[k], k % 2, work);
+  }
+  whole.end_step(0.5);
+  first.end_step(0.5);
+  first.add_work_from(second);
+  CHECK(first.totals().elapsed() == 0.5);  // the time is the probe's own
+  CHECK(first.totals().work(0) == whole.totals().work(0));
+  CHECK(first.totals().work(1) == whole.totals().work(1));
+  for (Index bin = 0; bin < bins.count(); ++bin) {
+    CHECK(first.power_per_area(0, bin) == whole.power_per_area(0, bin));
+    CHECK(first.power_per_area(1, bin) == whole.power_per_area(1, bin));
+  }
+}

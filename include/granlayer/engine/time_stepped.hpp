@@ -202,6 +202,11 @@ class TimeSteppedEngine {
   static constexpr bool has_gravity = BodyForce::acts;
   static constexpr bool plates_move = Plates::moves;
   static constexpr bool probing = Probe::active;
+  /// The probe can take copies' work (observe/energy_input.hpp): each thread feeds its own.
+  static constexpr bool probe_merges = requires(Probe& p, const Probe& q) {
+    p.add_work_from(q);
+    p.reset();
+  };
   /// A forcing beyond the plates: it gets a random generator, and energy accounts a line for it.
   static constexpr bool driven = !std::is_same_v<Forcing, NoForcing>;
   /// The forcing draws partners among neighbours (local kicks): the engine keeps each sphere's
@@ -311,6 +316,10 @@ class TimeSteppedEngine {
       for (int t = 0; t < threads_; ++t) {
         team_->shares.foreign_force[std::size_t(t)].setZero(3, n);
         if constexpr (rotates) team_->shares.foreign_spin[std::size_t(t)].setZero(3, n);
+      }
+      if constexpr (probe_merges) {
+        team_->thread_probes.assign(std::size_t(threads_ - 1), probe_);
+        for (Probe& copy : team_->thread_probes) copy.reset();
       }
     }
   }
@@ -597,6 +606,8 @@ class TimeSteppedEngine {
     bool rebuild_now = false;
     bool refilter_now = false;
     std::exception_ptr failure;
+    // The probe's copies fed by threads 1, 2, …, added into the probe after each run.
+    std::vector<Probe> thread_probes;
   };
 
   static constexpr int no_kick = 0;
@@ -1176,6 +1187,12 @@ class TimeSteppedEngine {
         }
       }
     });
+    if constexpr (probing && probe_merges) {
+      for (Probe& copy : team_->thread_probes) {
+        probe_.add_work_from(copy);
+        copy.reset();
+      }
+    }
     if (team_->failure) std::rethrow_exception(team_->failure);
   }
 
@@ -1462,10 +1479,14 @@ class TimeSteppedEngine {
         }
         const S done = p * dt_;
         work[plate] += done;
-        // Thread 0 hands its own to the probe at once, the others' wait for it (in thread
-        // order, after the step), since no probe is required to take calls from two threads.
+        // Thread 0 hands its own to the probe at once, the others to their copies of it, or,
+        // for a probe that cannot add copies, to thread 0 after the step (in thread order):
+        // no probe is required to take calls from two threads.
         if (t == 0) {
           probe_.add_plate_work(Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done);
+        } else if constexpr (probe_merges) {
+          team_->thread_probes[std::size_t(t - 1)].add_plate_work(
+              Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done);
         } else {
           tally.records.push_back({Vec3<S>(x[3 * i], x[3 * i + 1], z), plate, done});
         }

@@ -13,6 +13,11 @@
 /// | `P::active`                      | false: no plate work is computed at all            |
 /// | `p.add_plate_work(r, plate, w)`  | sphere at `r` received work `w` from plate 0 or 1   |
 /// | `p.end_step(dt)`                 | one step of length `dt` is over                    |
+/// | `p.add_work_from(q)` (optional)  | adds the work probe `q` took (not its time)        |
+///
+/// With `add_work_from` (and `reset`), an engine on several threads feeds a copy of the probe
+/// per thread and adds the copies in after each run, in thread order; without, the other
+/// threads' records wait for thread 0 after every step.
 
 #include <array>
 #include <vector>
@@ -36,6 +41,11 @@ class PlateWorkTotals {
 
   void add_plate_work(const Vec3<S>&, int plate, S work) { work_[plate] += work; }
   void end_step(S dt) { elapsed_ += dt; }
+  /// Adds the work `other` took; the time covered stays this probe's own.
+  void add_work_from(const PlateWorkTotals& other) {
+    work_[0] += other.work_[0];
+    work_[1] += other.work_[1];
+  }
 
   /// Starts a new averaging window.
   void reset() { *this = PlateWorkTotals{}; }
@@ -78,6 +88,16 @@ class PlateWorkMap {
     totals_.add_plate_work(r, plate, work);
   }
   void end_step(S dt) { totals_.end_step(dt); }
+  /// Adds the work `other` took, bin by bin (the same bins); the time covered stays this
+  /// probe's own.
+  void add_work_from(const PlateWorkMap& other) {
+    for (int plate = 0; plate < 2; ++plate) {
+      std::vector<S>& mine = work_[std::size_t(plate)];
+      const std::vector<S>& theirs = other.work_[std::size_t(plate)];
+      for (std::size_t bin = 0; bin < mine.size(); ++bin) mine[bin] += theirs[bin];
+    }
+    totals_.add_work_from(other.totals_);
+  }
 
   /// Starts a new averaging window (bins and totals).
   void reset() {
