@@ -187,13 +187,19 @@ TEST_CASE("Shear on the plate brings a sliding sphere to rolling at 5/7 of its s
 
 namespace {
 
-// A small vibrated layer with energy accounts: 200 spheres, 60 Hz, Γ = 3.
-auto vibrated_layer(double steps_per_contact, int threads = 1) {
-  const Slab<> slab = small_slab(16.0);
+// 150 spheres on a lattice of the 16σ slab, barely moving.
+RoughSphereStore<> small_layer() {
   Random random(21);
   RoughSphereStore<> store(150);
-  store.positions() = lattice_placement(slab, 150, random);
+  store.positions() = lattice_placement(small_slab(16.0), 150, random);
   thermal_velocities(store.velocities(), 1e-4, random);
+  return store;
+}
+
+// That layer vibrated with energy accounts: 60 Hz, Γ = 3.
+auto vibrated_layer(double steps_per_contact, int threads = 1) {
+  const Slab<> slab = small_slab(16.0);
+  const RoughSphereStore<> store = small_layer();
   return TimeSteppedEngine<Probed>(store, slab, SpringDashpot<>::paper(),
                                    {.steps_per_contact = steps_per_contact, .threads = threads},
                                    VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80));
@@ -299,11 +305,7 @@ TEST_CASE("The energy map does not depend on the thread count beyond rounding") 
   };
   const Slab<> slab = small_slab(16.0);
   const auto map_on = [&](int threads) {
-    Random random(21);
-    RoughSphereStore<> store(150);
-    store.positions() = lattice_placement(slab, 150, random);
-    thermal_velocities(store.velocities(), 1e-4, random);
-    TimeSteppedEngine<Mapped> engine(store, slab, SpringDashpot<>::paper(), {.threads = threads},
+    TimeSteppedEngine<Mapped> engine(small_layer(), slab, SpringDashpot<>::paper(), {.threads = threads},
                                      VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
                                      PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
     engine.run(600);
@@ -326,10 +328,7 @@ TEST_CASE("The energy map does not depend on the thread count beyond rounding") 
 
 TEST_CASE("On several threads the engine shows the spheres in the order they were given") {
   const Slab<> slab = small_slab(16.0);
-  Random random(21);
-  RoughSphereStore<> store(150);
-  store.positions() = lattice_placement(slab, 150, random);
-  thermal_velocities(store.velocities(), 1e-4, random);
+  const RoughSphereStore<> store = small_layer();
   const auto engine_on = [&](int threads) {
     return TimeSteppedEngine<Probed>(store, slab, SpringDashpot<>::paper(),
                                      {.threads = threads},
