@@ -305,7 +305,8 @@ TEST_CASE("The energy map does not depend on the thread count beyond rounding") 
   };
   const Slab<> slab = small_slab(16.0);
   const auto map_on = [&](int threads) {
-    TimeSteppedEngine<Mapped> engine(small_layer(), slab, SpringDashpot<>::paper(), {.threads = threads},
+    TimeSteppedEngine<Mapped> engine(small_layer(), slab, SpringDashpot<>::paper(),
+                                     {.threads = threads},
                                      VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
                                      PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
     engine.run(600);

@@ -227,7 +227,8 @@ TEST_CASE("pairs by rank over runs of cells are the candidate pairs, renumbered"
   PairSet by_rank;
   Index calls = 0;
   Index counted = 0;
-  for (const auto& [first, end] : {std::pair<Index, Index>{0, 5}, {5, cells / 2}, {cells / 2, cells}}) {
+  const std::pair<Index, Index> runs[3] = {{0, 5}, {5, cells / 2}, {cells / 2, cells}};
+  for (const auto& [first, end] : runs) {
     counted += grid.candidate_pair_count(first, end);
     grid.for_each_candidate_pair_by_rank(first, end, [&](Index a, Index b) {
       ++calls;

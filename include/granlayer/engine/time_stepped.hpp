@@ -346,17 +346,20 @@ class TimeSteppedEngine {
     if (team_) {
       const detail::SpatialShares<S>& shares = team_->shares;
       const auto t_count = std::size_t(threads_);
-      fits = fits && shares.order.size() == std::size_t(n) && shares.rank.size() == std::size_t(n) &&
-             shares.first.size() == t_count + 1 && shares.first_cell.size() == t_count + 1 &&
-             shares.foreign.size() == t_count && shares.first.front() == 0 &&
-             shares.first.back() == n;
+      const auto bounds_fit = [&](const std::vector<Index>& bounds) {
+        return bounds.size() == t_count + 1 && bounds.front() == 0 && bounds.back() == n &&
+               std::is_sorted(bounds.begin(), bounds.end());
+      };
+      fits = fits && shares.order.size() == std::size_t(n) &&
+             shares.rank.size() == std::size_t(n) && bounds_fit(shares.first) &&
+             bounds_fit(shares.first_moved) && shares.first_cell.size() == t_count + 1 &&
+             shares.foreign.size() == t_count;
       for (std::size_t k = 0; fits && k < std::size_t(n); ++k) {
         const Index user = shares.order[k];
         fits = user >= 0 && user < n && shares.rank[std::size_t(user)] == Index(k);
       }
       for (std::size_t t = 0; fits && t < t_count; ++t) {
-        fits = shares.first[t] <= shares.first[t + 1] &&
-               shares.outer[t].reference_positions().cols() == n;
+        fits = shares.outer[t].reference_positions().cols() == n;
       }
     } else {
       fits = fits && list_.reference_positions().cols() == n;
@@ -521,7 +524,9 @@ class TimeSteppedEngine {
     if (!team_) {
       list_.for_each_pair(particles_.positions(), add);
     } else {
-      for (const VerletList<S>& list : team_->shares.outer) list.for_each_pair(particles_.positions(), add);
+      for (const VerletList<S>& list : team_->shares.outer) {
+        list.for_each_pair(particles_.positions(), add);
+      }
     }
     return energy;
   }
@@ -565,8 +570,9 @@ class TimeSteppedEngine {
         engine_.partners_.update(size(), list.firsts(), list.seconds(), list.builds());
       } else {
         engine_.join_shared_pairs();
-        engine_.partners_.update(size(), engine_.team_->joined_firsts, engine_.team_->joined_seconds,
-                                 engine_.team_->shares.outer[0].builds());
+        const Team& team = *engine_.team_;
+        engine_.partners_.update(size(), team.joined_firsts, team.joined_seconds,
+                                 team.shares.outer[0].builds());
       }
       engine_.partners_.for_each(i, f);
     }
@@ -1277,7 +1283,9 @@ class TimeSteppedEngine {
     for (const std::int32_t j : shares.foreign[std::size_t(t)]) {
       prefetch_sphere</*write=*/false>(j);
       __builtin_prefetch(shares.foreign_force[std::size_t(t)].data() + 3 * j, 1);
-      if constexpr (rotates) __builtin_prefetch(shares.foreign_spin[std::size_t(t)].data() + 3 * j, 1);
+      if constexpr (rotates) {
+        __builtin_prefetch(shares.foreign_spin[std::size_t(t)].data() + 3 * j, 1);
+      }
     }
     mine.touching_pairs = find_touching(list, 0, list.pair_count(), mine.pairs);
     clear_pair_findings(mine);
@@ -1301,7 +1309,9 @@ class TimeSteppedEngine {
       for (const std::int32_t j : shares.foreign_moved_by(u, t)) {
         prefetch_sphere</*write=*/true>(j);
         __builtin_prefetch(shares.foreign_force[std::size_t(u)].data() + 3 * j, 1);
-        if constexpr (rotates) __builtin_prefetch(shares.foreign_spin[std::size_t(u)].data() + 3 * j, 1);
+        if constexpr (rotates) {
+          __builtin_prefetch(shares.foreign_spin[std::size_t(u)].data() + 3 * j, 1);
+        }
       }
     }
     for (int u = 0; u < threads_; ++u) {
@@ -1324,18 +1334,22 @@ class TimeSteppedEngine {
   void prefetch_sphere(Index j) const {
     __builtin_prefetch(particles_.positions().data() + 3 * j, Write);
     __builtin_prefetch(particles_.velocities().data() + 3 * j, Write);
-    if constexpr (rotates) __builtin_prefetch(particles_.angular_velocities().data() + 3 * j, Write);
+    if constexpr (rotates) {
+      __builtin_prefetch(particles_.angular_velocities().data() + 3 * j, Write);
+    }
   }
 
   // The pairs of all threads' outer lists, joined for the forcing's partner table.
   void join_shared_pairs() {
     const Index build = team_->shares.outer[0].builds();
     if (build == team_->joined_build) return;
-    team_->joined_firsts.clear();
-    team_->joined_seconds.clear();
+    std::vector<std::int32_t>& firsts = team_->joined_firsts;
+    std::vector<std::int32_t>& seconds = team_->joined_seconds;
+    firsts.clear();
+    seconds.clear();
     for (const VerletList<S>& list : team_->shares.outer) {
-      team_->joined_firsts.insert(team_->joined_firsts.end(), list.firsts().begin(), list.firsts().end());
-      team_->joined_seconds.insert(team_->joined_seconds.end(), list.seconds().begin(), list.seconds().end());
+      firsts.insert(firsts.end(), list.firsts().begin(), list.firsts().end());
+      seconds.insert(seconds.end(), list.seconds().begin(), list.seconds().end());
     }
     team_->joined_build = build;
   }

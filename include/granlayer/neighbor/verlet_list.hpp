@@ -73,8 +73,9 @@ class VerletList {
       }
     }
     keep_reference(positions, keep_begin, keep_end);
-    fill_pairs(positions.data(), grid.candidate_pair_count(first_cell, end_cell),
-               [&](auto&& pair) { grid.for_each_candidate_pair_by_rank(first_cell, end_cell, pair); });
+    fill_pairs(positions.data(), grid.candidate_pair_count(first_cell, end_cell), [&](auto&& pair) {
+      grid.for_each_candidate_pair_by_rank(first_cell, end_cell, pair);
+    });
   }
 
  private:
