@@ -271,8 +271,9 @@ if(GRANLAYER_BUILD_TESTS)
     runner.soft.fields_clean runner.soft.fields runner.soft.fields_csv runner.soft.fields_no_tmp)
   if(OpenMP_CXX_FOUND)
     add_test(NAME runner.soft.threads COMMAND granlayer-soft ${soft_small} --threads 2 --json)
-    # The engine opens a parallel region every step; with libgomp's default spin-waiting a
-    # busy machine (other tests on every core) turns this 0.05 s run into several seconds.
+    # The engine opens a parallel region for every chunk of steps; with libgomp's default
+    # spin-waiting between them a busy machine (other tests on every core) turns this 0.05 s
+    # run into several seconds. (Inside a chunk the engine's own barriers yield after a while.)
     set_tests_properties(runner.soft.threads PROPERTIES PASS_REGULAR_EXPRESSION "\"threads\": 2,"
       ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
     list(APPEND soft_tests runner.soft.threads)
