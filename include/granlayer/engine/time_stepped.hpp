@@ -37,7 +37,6 @@
 #include <exception>
 #include <limits>
 #include <numbers>
-#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -275,6 +274,12 @@ class TimeSteppedEngine {
                              gravity, std::move(probe), std::move(forcing));
     engine.visit_progress(reader);
     engine.check_restored();
+    if (engine.team_ && engine.team_->needs_sharing) {
+      // Spheres in the user's order and one list: renumbered and listed by thread now (the
+      // dynamics do not depend on how the lists are split).
+      engine.rebuild_list();
+      engine.team_->needs_sharing = false;
+    }
     return engine;
   }
 
@@ -330,20 +335,25 @@ class TimeSteppedEngine {
     archive(list_, near_, accounts_, deepest_, time_, steps_, refreshes_, moved_beyond_skin_,
             moved_beyond_margin_, random_);
     // Several threads renumber the spheres and list their own pairs: the order and the shares
-    // are state too (options_, archived before, says how many threads).
-    if (options_.threads > 1 && !team_) {
+    // are state too. Whether a state has them is archived, not inferred from options_.threads:
+    // a program built without OpenMP runs any thread count on one thread.
+    bool shared = bool(team_);
+    archive(shared);
+    if (shared && !team_) {
       throw RuntimeError("granlayer: this soft-sphere state was saved by a run on " +
                          std::to_string(options_.threads) +
                          " threads, and this program is built without OpenMP");
     }
-    if (team_) archive(team_->shares);
+    if (shared) archive(team_->shares);
+    // A one-thread state read by a program with threads: shared out at the end of restore().
+    if (team_) team_->needs_sharing = !shared;
   }
 
   // A checksum-valid file of another program version could still disagree with itself.
   void check_restored() const {
     const Index n = particles_.size();
     bool fits = particles_.forces().cols() == n && std::isfinite(time_) && steps_ >= 0;
-    if (team_) {
+    if (team_ && !team_->needs_sharing) {
       const detail::SpatialShares<S>& shares = team_->shares;
       const auto t_count = std::size_t(threads_);
       const auto bounds_fit = [&](const std::vector<Index>& bounds) {
@@ -609,6 +619,7 @@ class TimeSteppedEngine {
     Index joined_build = -1;
     // What thread 0 tells the team between barriers.
     bool stop = false;
+    bool needs_sharing = false;  // restored from a one-thread state (visit_progress)
     bool rebuild_now = false;
     bool refilter_now = false;
     std::exception_ptr failure;
