@@ -5,11 +5,11 @@
 ///
 /// At every rebuild of the Verlet list the spheres are renumbered in the order of their cells
 /// (x fastest, then y), and thread t owns a run of cells, the spheres in them and the pairs
-/// whose lower-numbered sphere is one of them: a band of the layer across y. A thread computes
-/// the contacts of its own pairs and moves its own spheres, so the cache lines of a sphere's
-/// position, velocity and force pass between cores only for the spheres of a band's edge
-/// (the cells next to another band), not every step for all (as when threads take equal runs of
-/// one shared pair list: docs/performance.md). The partner of a pair at the edge may belong to
+/// whose lower-numbered sphere is one of them: a band of the layer, all of x over a range of
+/// y. A thread computes the contacts of its own pairs and moves its own spheres, so the cache
+/// lines of a sphere's position, velocity and force pass between cores only for the spheres of
+/// a band's edge (the cells next to another band), not every step for all (as when threads
+/// take equal runs of one shared pair list: docs/performance.md). The partner of a pair at the edge may belong to
 /// a later thread; its force goes into a buffer of the pair's thread (`foreign`), which the
 /// owner adds to its spheres after a barrier, in thread order: the result is the same for any
 /// schedule.
