@@ -79,8 +79,8 @@ class VerletList {
   }
 
  private:
-  // The pairs within range among those `visit(f)` calls f(i, j) for (at most `bound` of
-  // them), unshifted ones first.
+  // The pairs within range among those `visit(f)` calls f(i, j) for (at most `bound_pairs`
+  // of them), unshifted ones first.
   template <class Visit>
   void fill_pairs(const S* x, Index bound_pairs, Visit&& visit) {
     // Sized for every candidate, then filled without a branch on the distance (about one
@@ -140,7 +140,6 @@ class VerletList {
   }
 
  public:
-
   /// Lists the pairs of `outer` (a list with at least this list's range) that are within this
   /// list's range now: much cheaper than a rebuild from cells. Valid as long as `outer` is: a
   /// pair missing from `outer` cannot come within the cutoff before `outer` needs a rebuild.
