@@ -599,6 +599,10 @@ class TimeSteppedEngine {
     v += dv;
   }
 
+  // What a step renews before its forces: nothing, the Verlet list (and the near list from
+  // it), or the near list alone.
+  enum class Refresh { none, rebuild, refilter };
+
   // What several threads share besides the spheres (engine/detail/spatial_shares.hpp).
   struct Team {
     Team(const Slab<S>& slab, S cutoff, S skin, S margin, int threads, Index n)
@@ -620,8 +624,7 @@ class TimeSteppedEngine {
     // What thread 0 tells the team between barriers.
     bool stop = false;
     bool needs_sharing = false;  // restored from a one-thread state (visit_progress)
-    bool rebuild_now = false;
-    bool refilter_now = false;
+    Refresh refresh = Refresh::none;
     std::exception_ptr failure;
     // The probe's copies fed by threads 1, 2, …, added into the probe after each run.
     std::vector<Probe> thread_probes;
@@ -658,7 +661,7 @@ class TimeSteppedEngine {
     std::vector<PlateRecord> records;   // plate work for the probe, in sphere order
     std::vector<std::int32_t> touching;  // scratch: spheres touching a plate
     std::vector<std::uint8_t> flags;     // scratch: the same, one flag per sphere
-    std::vector<std::int32_t> pairs;     // scratch on several threads: own listed pairs in contact
+    std::vector<std::int32_t> pairs;     // scratch: this step's listed pairs in contact
   };
 
   static const Slab<S>& validated(const Slab<S>& slab) {
@@ -739,18 +742,34 @@ class TimeSteppedEngine {
     }
   }
 
+  // Which lists the last drift calls for, counted as done.
+  Refresh planned_refresh() {
+    if (moved_beyond_skin_) {
+      ++refreshes_.rebuilds;
+      return Refresh::rebuild;
+    }
+    if (use_near_ && moved_beyond_margin_) {
+      ++refreshes_.near_refreshes;
+      return Refresh::refilter;
+    }
+    return Refresh::none;
+  }
+
   // Rebuilds the lists the last drift called for.
   void refresh_lists() {
-    if (moved_beyond_skin_) {
-      rebuild_list();
-      ++refreshes_.rebuilds;
-    } else if (use_near_ && moved_beyond_margin_) {
-      if (team_) {
-        in_team([&](int t) { refresh_own_near_list(t); });
-      } else {
-        near_.rebuild_from(list_, particles_.positions());
-      }
-      ++refreshes_.near_refreshes;
+    switch (planned_refresh()) {
+      case Refresh::rebuild:
+        rebuild_list();
+        break;
+      case Refresh::refilter:
+        if (team_) {
+          in_team([&](int t) { refresh_own_near_list(t); });
+        } else {
+          near_.rebuild_from(list_, particles_.positions());
+        }
+        break;
+      case Refresh::none:
+        break;
     }
   }
 
@@ -771,15 +790,20 @@ class TimeSteppedEngine {
       in_team([&](int t) { shared_rebuild(t); });
       return;
     }
-    // Periodic coordinates are folded only here: between rebuilds the list's stored images
-    // assume the positions it was built on.
-    auto& r = particles_.positions();
-    for (Index i = 0; i < particles_.size(); ++i) {
+    fold_into_box(0, particles_.size());
+    const Matrix3X<S>& r = particles_.positions();
+    list_.rebuild(r);
+    if (use_near_) near_.rebuild_from(list_, r);
+  }
+
+  // Periodic coordinates of spheres [begin, end) are folded only at rebuilds: between them the
+  // lists' stored images assume the positions they were built on.
+  void fold_into_box(Index begin, Index end) {
+    Matrix3X<S>& r = particles_.positions();
+    for (Index i = begin; i < end; ++i) {
       r(0, i) = granlayer::detail::fold_into_box(r(0, i), slab_.lx);
       r(1, i) = granlayer::detail::fold_into_box(r(1, i), slab_.ly);
     }
-    list_.rebuild(r);
-    if (use_near_) near_.rebuild_from(list_, r, threads_);
   }
 
   // v += a h and ω += α h (gravity included), then r += v dt and the accumulators zeroed for
@@ -971,21 +995,20 @@ class TimeSteppedEngine {
   // Sphere–sphere forces come in two passes: a branch-free distance filter collects the listed
   // pairs in contact (most are not, and a branch on each would be mispredicted often), then the
   // kernel runs on those alone.
-  // The first pass: the listed pairs [begin, end) in contact now, into `touching`; returns how
-  // many.
-  std::size_t find_touching(const VerletList<S>& list, Index begin, Index end,
-                            std::vector<std::int32_t>& touching) const {
+  // The first pass: the pairs of `list` in contact now, into `touching`; returns how many.
+  std::size_t find_touching(const VerletList<S>& list, std::vector<std::int32_t>& touching) const {
     const S* x = particles_.positions().data();
     const std::int32_t* firsts = list.firsts().data();
     const std::int32_t* seconds = list.seconds().data();
     const std::uint8_t* codes = list.shift_codes().data();
     const S sigma = slab_.diameter;
     const S sigma2 = sigma * sigma;
-    touching.resize(std::size_t(end - begin));
+    const Index end = list.pair_count();
+    touching.resize(std::size_t(end));
     std::int32_t* found = touching.data();
     std::size_t count = 0;
-    const Index unshifted_end = std::min(end, list.unshifted_count());
-    for (Index k = begin; k < unshifted_end; ++k) {
+    const Index unshifted_end = list.unshifted_count();
+    for (Index k = 0; k < unshifted_end; ++k) {
       const Index i = firsts[k];
       const Index j = seconds[k];
       const S dx = x[3 * i] - x[3 * j];
@@ -994,7 +1017,7 @@ class TimeSteppedEngine {
       found[count] = std::int32_t(k);
       count += std::size_t(dx * dx + dy * dy + dz * dz < sigma2);
     }
-    for (Index k = std::max(begin, list.unshifted_count()); k < end; ++k) {
+    for (Index k = unshifted_end; k < end; ++k) {
       const Index i = firsts[k];
       const Index j = seconds[k];
       const Vec3<S>& shift = list.shift(codes[k]);
@@ -1094,12 +1117,12 @@ class TimeSteppedEngine {
       return;
     }
     SphereTally& tally = tallies_[0];
-    tally.touching_pairs = find_touching(candidates(), 0, candidates().pair_count(), touching_);
+    tally.touching_pairs = find_touching(candidates(), tally.pairs);
     S* alpha = nullptr;
     if constexpr (rotates) alpha = particles_.torques().data();
     S* a = particles_.forces().data();
     clear_pair_findings(tally);
-    apply_pair_kernel<probing>(candidates(), touching_.data(), tally.touching_pairs,
+    apply_pair_kernel<probing>(candidates(), tally.pairs.data(), tally.touching_pairs,
                                {a, alpha, particles_.size(), a, alpha}, tally);
     sphere_phase<Record, Kick>(0, particles_.size(), tally);
   }
@@ -1170,13 +1193,13 @@ class TimeSteppedEngine {
       for (Index k = 0; k < count; ++k) {
         if (t == 0) {
           time_ = S(steps_ + 1) * dt_;  // a product, not a running sum: no drift over 10^9 steps
-          plan_refresh();
+          team_->refresh = planned_refresh();  // for the team to do together
         }
         team_barrier();
         if (team_->stop) break;
-        if (team_->rebuild_now) {
+        if (team_->refresh == Refresh::rebuild) {
           shared_rebuild(t);
-        } else if (team_->refilter_now) {
+        } else if (team_->refresh == Refresh::refilter) {
           refresh_own_near_list(t);
         }
         if constexpr (driven) {
@@ -1213,7 +1236,8 @@ class TimeSteppedEngine {
     if (team_->failure) std::rethrow_exception(team_->failure);
   }
 
-  // The displacement flags of the threads' last drift, combined (thread 0, between barriers).
+  // The displacement flags of the threads' last drift, combined (on several threads by thread
+  // 0, between barriers).
   void combine_moved() {
     moved_beyond_skin_ = false;
     moved_beyond_margin_ = false;
@@ -1221,14 +1245,6 @@ class TimeSteppedEngine {
       moved_beyond_skin_ = moved_beyond_skin_ || tally.moved_beyond_skin;
       moved_beyond_margin_ = moved_beyond_margin_ || tally.moved_beyond_margin;
     }
-  }
-
-  // What refresh_lists would do, for the team to do together (thread 0, between barriers).
-  void plan_refresh() {
-    team_->rebuild_now = moved_beyond_skin_;
-    team_->refilter_now = !team_->rebuild_now && use_near_ && moved_beyond_margin_;
-    if (team_->rebuild_now) ++refreshes_.rebuilds;
-    if (team_->refilter_now) ++refreshes_.near_refreshes;
   }
 
   void refresh_own_near_list(int t) {
@@ -1241,14 +1257,9 @@ class TimeSteppedEngine {
   // threads' runs of cells chosen anew, then each thread lists its own pairs.
   void shared_rebuild(int t) {
     detail::SpatialShares<S>& shares = team_->shares;
-    {
-      Matrix3X<S>& r = particles_.positions();
-      // Periodic coordinates are folded only here (see rebuild_list).
-      for (Index i = shares.moved_begin(t); i < shares.moved_end(t); ++i) {
-        r(0, i) = granlayer::detail::fold_into_box(r(0, i), slab_.lx);
-        r(1, i) = granlayer::detail::fold_into_box(r(1, i), slab_.ly);
-        shares.cells[std::size_t(i)] = shares.grid.cell_of(r.col(i));
-      }
+    fold_into_box(shares.moved_begin(t), shares.moved_end(t));
+    for (Index i = shares.moved_begin(t); i < shares.moved_end(t); ++i) {
+      shares.cells[std::size_t(i)] = shares.grid.cell_of(particles_.positions().col(i));
     }
     team_barrier();
     if (t == 0) {
@@ -1298,7 +1309,7 @@ class TimeSteppedEngine {
         __builtin_prefetch(shares.foreign_spin[std::size_t(t)].data() + 3 * j, 1);
       }
     }
-    mine.touching_pairs = find_touching(list, 0, list.pair_count(), mine.pairs);
+    mine.touching_pairs = find_touching(list, mine.pairs);
     clear_pair_findings(mine);
     S* a = particles_.forces().data();
     S* alpha = nullptr;
@@ -1380,14 +1391,7 @@ class TimeSteppedEngine {
       if (tally.escaped) throw_escaped();
     }
     note_deepest(starting);
-    if (moved) {
-      moved_beyond_skin_ = false;
-      moved_beyond_margin_ = false;
-      for (const SphereTally& tally : tallies_) {
-        moved_beyond_skin_ = moved_beyond_skin_ || tally.moved_beyond_skin;
-        moved_beyond_margin_ = moved_beyond_margin_ || tally.moved_beyond_margin;
-      }
-    }
+    if (moved) combine_moved();
     if constexpr (Record) {
       for (SphereTally& tally : tallies_) {
         for (const PlateRecord& record : tally.records) {
@@ -1656,7 +1660,6 @@ class TimeSteppedEngine {
                                                  detail::NoPartners>
       partners_;
   std::vector<SphereTally> tallies_;
-  std::vector<std::int32_t> touching_;  // scratch: the listed pairs in contact this step
   // On several threads: the team's state (Team above), on the heap.
   detail::Boxed<Team> team_;
   OverlapRecord<S> deepest_{};
