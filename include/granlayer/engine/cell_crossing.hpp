@@ -85,9 +85,9 @@ class CellCrossing {
   }
 
   /// Time from now until sphere `i` (at `r`, moving at `v`) leaves its cell; `code` says
-  /// through which face.
+  /// through which face. The exact time whatever the horizon: a face costs one division.
   [[nodiscard]] double exit_time(Index i, const Vec3<double>& r, const Vec3<double>& v,
-                                 int& code) const {
+                                 int& code, double /*horizon*/ = free_flight::never) const {
     const std::array<int, 3> at = members_.coordinates(members_.cell_of(i));
     double best = free_flight::never;
     for (int a = 0; a < 3; ++a) {

@@ -63,6 +63,7 @@ class ContactBatch {
     const double contact2 = contact * contact;
     constexpr double never = std::numeric_limits<double>::infinity();
     using Group = Eigen::Array<double, lanes, 1>;
+    Group earliest = Group::Constant(never);
     for (int k = 0; k < padded; k += lanes) {
       const auto column = [k](const Column& c) { return Group::Map(c.data() + k); };
       const Group rx = column(rx_), ry = column(ry_), rz = column(rz_);
@@ -76,14 +77,18 @@ class ContactBatch {
       // miss compute a harmless value that the select throws away.
       const Group root = discriminant.max(0.0).sqrt();
       const Group t = (c / (root - b)).max(0.0);
-      Group::Map(time_.data() + k) = (b < 0.0 && discriminant > 0.0).select(t, never);
+      const Group time = (b < 0.0 && discriminant > 0.0).select(t, never);
+      Group::Map(time_.data() + k) = time;
+      earliest = earliest.min(time);
     }
-    for (int k = 0; k < size_; ++k) {
-      const auto at = static_cast<std::size_t>(k);
-      if (time_[at] < best) {
-        best = time_[at];
-        who = who_[at];
-      }
+    // The minimum by vector reduction, then its first lane: a search by comparing each lane
+    // with the best so far would mispredict a branch on most batches.
+    const double first = earliest.minCoeff();
+    if (first < best) {
+      int k = 0;
+      while (time_[static_cast<std::size_t>(k)] != first) ++k;
+      best = first;
+      who = who_[static_cast<std::size_t>(k)];
     }
     size_ = 0;
   }

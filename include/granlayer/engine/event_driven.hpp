@@ -696,15 +696,6 @@ class EventDrivenEngine {
       }
     }
 
-    {
-      int code = 0;
-      const double t = neighbors_.exit_time(i, ri, vi, code);
-      if (t < best) {
-        best = t;
-        event = {EventKind::cell_exit, code, 0};
-      }
-    }
-
     const double contact = geometry_.diameter;
     const double touching2 = contact * contact * (1 + 2e-9);  // within 1e-9 σ of contact
     const std::int32_t excluded = sphere(i).last_partner;
@@ -729,6 +720,16 @@ class EventDrivenEngine {
     });
     batch.take_earliest(contact, best, partner);
     if (partner >= 0) event = {EventKind::collision, partner, sphere(partner).counter};
+    {
+      // After the candidates, so that a region exit later than their earliest contact need
+      // not be timed exactly (a shell exit's root is then skipped).
+      int code = 0;
+      const double t = neighbors_.exit_time(i, ri, vi, code, best);
+      if (t < best) {
+        best = t;
+        event = {EventKind::cell_exit, code, 0};
+      }
+    }
     if constexpr (curved_plate_times) {
       // Last, so that the root search can stop at the earliest other event.
       int plate = -1;

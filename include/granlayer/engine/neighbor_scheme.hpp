@@ -10,8 +10,9 @@
 /// | `n.insert(i, r)`                         | sphere i starts at r (inside the box)               |
 /// | `n.for_each_candidate(i, f)`             | `f(j, shift)` for every j that i may hit before its |
 /// |                                          | exit; r_j + shift is the image of j next to i       |
-/// | `n.exit_time(i, r, v, code)`             | time from now until i at r, moving at v, leaves the |
-/// |                                          | region its candidates hold for; sets `code`         |
+/// | `n.exit_time(i, r, v, code, horizon)`    | time from now until i at r, moving at v, leaves the |
+/// |                                          | region its candidates hold for; sets `code`; may be |
+/// |                                          | `never` if that time is at or beyond `horizon`      |
 /// | `n.exit(i, code, r, position_of)`        | carry out that exit; returns the shift to add to    |
 /// |                                          | i's position (a period, or zero)                    |
 /// | `n.check(i, r, tolerance)`               | throw RuntimeError if i at r is outside its region  |
@@ -40,6 +41,7 @@ template <class N>
 concept EventNeighborScheme =
     std::default_initializable<N> &&
     requires(N n, const N cn, Index i, const Vec3<double>& r, int code, double tolerance) {
+      { cn.exit_time(i, r, r, code, tolerance) } -> std::convertible_to<double>;
       { N::name } -> std::convertible_to<const char*>;
       n.setup(Slab<double>{}, i);
       n.insert(i, r);

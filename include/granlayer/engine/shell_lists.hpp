@@ -126,8 +126,9 @@ class ShellLists {
   }
 
   /// Time from now until sphere `i` (at `r`, moving at `v`) is the skin away from its centre.
+  /// A time at or beyond `horizon` may be returned as `never` without computing the root.
   [[nodiscard]] double exit_time(Index i, const Vec3<double>& r, const Vec3<double>& v,
-                                 int& code) const {
+                                 int& code, double horizon = free_flight::never) const {
     code = 0;
     Vec3<double> d = r - centre_of(i);
     Vec3<double> w = v;
@@ -140,6 +141,9 @@ class ShellLists {
     const double b = d.dot(w);
     const double c = d.squaredNorm() - skin_ * skin_;
     if (c >= 0) return 0;  // already at the shell (rounding)
+    // Still inside the shell at the horizon (|d + w h|² < δ²): the exit comes later, and the
+    // square root and division of its time are not needed. An infinite horizon never passes.
+    if (c + horizon * (2 * b + a * horizon) < 0) return free_flight::never;
     // c < 0: one positive root; written to avoid cancellation for either sign of b.
     const double root = std::sqrt(b * b - a * c);
     return b > 0 ? -c / (b + root) : (root - b) / a;
