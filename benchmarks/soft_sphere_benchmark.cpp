@@ -122,6 +122,19 @@ void BM_TimeStepped_Step(benchmark::State& state) {
   state.counters["list_pairs_per_sphere"] = double(engine.listed_pairs()) / spheres;
 }
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, Paper)->Arg(1)->Arg(2)->UseRealTime();
+
+// The same scene with the threads' bands sized by their measured speeds (ThreadShares), and
+// the spheres of thread 0's band at the end, as a share of all.
+template <class Policies>
+void BM_TimeStepped_StepBySpeed(benchmark::State& state) {
+  auto engine = make_engine<Policies>(
+      {.threads = int(state.range(0)), .thread_shares = ThreadShares::by_speed});
+  for (auto _ : state) engine.run(steps_per_iteration);
+  state.SetItemsProcessed(state.iterations() * steps_per_iteration * spheres);
+  state.counters["threads"] = double(engine.threads());
+  state.counters["first_share"] = double(engine.thread_spheres().front()) / spheres;
+}
+BENCHMARK_TEMPLATE(BM_TimeStepped_StepBySpeed, Paper)->Arg(2)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoSpin)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoRotation)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, NoGravityScene)->Arg(1)->UseRealTime();

@@ -151,6 +151,7 @@ struct Scene {
   double sample_every = 0.01;      // between snapshots (s)
   std::uint64_t seed = 1;
   int threads = 1;
+  std::string thread_shares = "equal";  // or "by-speed" (ThreadShares)
   double material_density = 7800;  // kg/m³
   double bin = 0.25;               // map bin size (σ)
   std::optional<std::string> fields;
@@ -167,7 +168,7 @@ struct Scene {
             kick_rate, young, gamma_n, gamma_s, wall_young, wall_gamma_n, wall_gamma_s,
             restitution, contact_time,
             steps_per_contact, skin, overlap_limit, time, settle, sample_every, seed, threads,
-            material_density, bin, mapped);
+            thread_shares, material_density, bin, mapped);
     if constexpr (Archive::reading) {
       fields = mapped ? std::optional<std::string>(std::string()) : std::nullopt;
     }
@@ -199,6 +200,7 @@ struct Results {
   double dt = 0, sim_time = 0;
   double wall_seconds = 0, wall_seconds_stepping = 0, wall_seconds_total = 0;
   int threads = 1;
+  std::vector<Index> thread_spheres;  // each thread's band at the end
   double max_overlap = 0;  // σ, settling included
   Index samples = 0;
   double temperature_horizontal = 0, temperature_vertical = 0;
@@ -451,7 +453,11 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     engine.emplace(
         std::move(store), setup.slab, setup.contacts,
         TimeStepOptions<>{.steps_per_contact = scene.steps_per_contact, .skin = scene.skin,
-                          .threads = scene.threads, .overlap_limit = scene.overlap_limit},
+                          .threads = scene.threads,
+                          .thread_shares = scene.thread_shares == "by-speed"
+                                               ? ThreadShares::by_speed
+                                               : ThreadShares::equal,
+                          .overlap_limit = scene.overlap_limit},
         make_plates<typename Policies::plates>(scene, setup),
         make_gravity<typename Policies::body_force>(scene), make_probe<Probe>(scene, setup),
         make_forcing<typename Policies::forcing>(setup), scene.seed);
@@ -579,6 +585,7 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
   out.dt = engine->dt();
   out.sim_time = engine->time();
   out.threads = engine->threads();
+  out.thread_spheres = engine->thread_spheres();
   out.max_overlap = std::max(a.settle_overlap, engine->largest_overlap().depth);
   out.samples = a.samples;
   if (a.samples > 0) {
@@ -701,6 +708,10 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
                   setup.kicks.kick, setup.kicks.rate, r.kicks, r.power_kicks);
   }
   if (json) {
+    std::string owned;
+    for (const Index count : r.thread_spheres) {
+      owned += (owned.empty() ? "" : ", ") + std::to_string(count);
+    }
     std::printf(
         "{\"n\": %td, \"l\": %.10g, \"gap\": %.10g, \"diameter\": %.10g, \"lx\": %.10g, "
         "\"height\": %.10g, \"density\": %.10g, \"frequency\": %.10g, \"amplitude\": %.10g, "
@@ -712,6 +723,7 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
         "\"skin\": %.10g, \"overlap_limit\": %.10g, \"max_overlap\": %.10g, \"dt\": %.10g, "
         "\"settle\": %.10g, \"time\": %.10g, "
         "\"sample_every\": %.10g, \"samples\": %td, \"seed\": %llu, \"threads\": %d, "
+        "\"thread_shares\": \"%s\", \"thread_spheres\": [%s], "
         "\"material_density\": %.10g, \"sphere_mass\": %.10g, \"settle_steps\": %td, "
         "\"steps\": %td, \"sim_time\": %.10g, \"wall_seconds\": %.6g, "
         "\"wall_seconds_stepping\": %.6g, \"wall_seconds_total\": %.6g, "
@@ -728,7 +740,7 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
         e_wall, tc, tc_wall, scene.steps_per_contact, scene.skin, scene.overlap_limit,
         r.max_overlap, r.dt, scene.settle, scene.time,
         scene.sample_every, r.samples, static_cast<unsigned long long>(scene.seed), r.threads,
-        scene.material_density, setup.mass, r.settle_steps, r.steps, r.sim_time, r.wall_seconds,
+        scene.thread_shares.c_str(), owned.c_str(), scene.material_density, setup.mass, r.settle_steps, r.steps, r.sim_time, r.wall_seconds,
         r.wall_seconds_stepping, r.wall_seconds_total, rate, r.temperature_horizontal,
         r.temperature_vertical, r.power_in, r.power_in / setup.mass, r.power_in_bottom,
         r.power_in_lid, r.power_drive, r.power_dissipated_pairs, r.power_dissipated_plates,
@@ -886,6 +898,11 @@ int main(int argc, char** argv) {
   app.add_option("--threads", scene.threads, "threads for the force loop (OpenMP builds)")
       ->capture_default_str()
       ->check(within(1, 1024));
+  app.add_option("--thread-shares", scene.thread_shares,
+                 "how threads share the layer: equal (repeatable bit for bit) or by-speed "
+                 "(bands sized by each thread's measured speed; equal to rounding only)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"equal", "by-speed"}));
   app.add_option("--material-density", scene.material_density,
                  "sphere material density (kg/m^3): converts powers per unit mass to W")
       ->capture_default_str()

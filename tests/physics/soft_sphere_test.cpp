@@ -197,11 +197,13 @@ RoughSphereStore<> small_layer() {
 }
 
 // That layer vibrated with energy accounts: 60 Hz, Γ = 3.
-auto vibrated_layer(double steps_per_contact, int threads = 1) {
+auto vibrated_layer(double steps_per_contact, int threads = 1,
+                    ThreadShares shares = ThreadShares::equal) {
   const Slab<> slab = small_slab(16.0);
   const RoughSphereStore<> store = small_layer();
   return TimeSteppedEngine<Probed>(store, slab, SpringDashpot<>::paper(),
-                                   {.steps_per_contact = steps_per_contact, .threads = threads},
+                                   {.steps_per_contact = steps_per_contact, .threads = threads,
+                                    .thread_shares = shares},
                                    VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80));
 }
 
@@ -270,19 +272,30 @@ TEST_CASE("Sphere–sphere forces conserve horizontal momentum") {
 TEST_CASE("Results do not depend on the thread count beyond rounding") {
   // Several threads renumber the spheres at every list rebuild and sum the forces in another
   // order; particles() shows them in the order given. 400 steps take the layer through
-  // several rebuilds.
+  // several rebuilds. Shares by speed move the bands' ends with the timing, which changes
+  // only where the sums are split: the same bound holds.
   auto one = vibrated_layer(50.0, 1);
   one.run(400);
   REQUIRE(one.list_refreshes().rebuilds > 2);
-  for (const int threads : {2, 3}) {
-    INFO("threads = " << threads);
-    auto many = vibrated_layer(50.0, threads);
+  for (const auto& [threads, shares] :
+       {std::pair{2, ThreadShares::equal}, std::pair{3, ThreadShares::equal},
+        std::pair{2, ThreadShares::by_speed}, std::pair{3, ThreadShares::by_speed}}) {
+    INFO("threads = " << threads << (shares == ThreadShares::by_speed ? ", by speed" : ""));
+    auto many = vibrated_layer(50.0, threads, shares);
 #if defined(_OPENMP)
     REQUIRE(many.threads() == threads);
+    const std::vector<Index> owned = many.thread_spheres();
+    REQUIRE(owned.size() == std::size_t(threads));
 #else
     WARN("built without OpenMP: both runs use one thread");
 #endif
     many.run(400);
+    Index owned_total = 0;
+    for (const Index count : many.thread_spheres()) {
+      CHECK(count > 0);
+      owned_total += count;
+    }
+    CHECK(owned_total == many.particles().size());
     CHECK(many.list_refreshes().rebuilds == one.list_refreshes().rebuilds);
     const double difference =
         (one.particles().positions() - many.particles().positions()).cwiseAbs().maxCoeff();
@@ -365,6 +378,7 @@ TEST_CASE("Bad soft-sphere settings are refused by name") {
   refused({.steps_per_contact = 1.0}, "steps_per_contact");
   refused({.skin = -0.1}, "skin");
   refused({.threads = 0}, "threads");
+  refused({.thread_shares = ThreadShares(7)}, "thread_shares");
   // Velocity Verlet is unstable for dt >= 2/ω₀. A contact near critical damping lasts many
   // times 1/ω₀, so a few steps per contact overshoot the limit.
   auto sluggish = law;

@@ -31,6 +31,7 @@
 /// work, which is F·v dt on the velocities the forces saw.
 
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -69,6 +70,19 @@
 
 namespace granlayer {
 
+/// How the threads of a time-stepped engine share the layer (TimeStepOptions::thread_shares).
+enum class ThreadShares : std::uint8_t {
+  /// Bands of about as many spheres each. The same thread count gives the same numbers, bit for
+  /// bit, run after run, and a run restarted from a checkpoint goes on as if never stopped.
+  equal,
+  /// Bands sized anew at every Verlet rebuild by how fast each thread got through its own
+  /// since the last: a faster core gets more spheres (hybrid processors, virtual machines
+  /// whose cores run at unequal speeds). Results agree with `equal` to rounding, but where
+  /// the bands end, hence the order of the sums at their edges, follows the timing: runs are
+  /// not repeatable bit for bit, restarts included.
+  by_speed,
+};
+
 /// Time step and neighbour-list settings.
 template <class S = double>
 struct TimeStepOptions {
@@ -87,6 +101,9 @@ struct TimeStepOptions {
   /// Verlet list (engine/detail/spatial_shares.hpp); what the engine shows stays in the
   /// user's order.
   int threads = 1;
+  /// How several threads share the layer: equal bands (the default) or bands sized by each
+  /// thread's measured speed (see ThreadShares). Ignored on one thread.
+  ThreadShares thread_shares = ThreadShares::equal;
   /// Deepest overlap allowed, in diameters, (0, 1]. The linear spring is a law for small
   /// overlaps: a contact deeper than this stops the run with a RuntimeError naming it. The
   /// paper's vibrated layer reaches 0.08, at the rising bottom plate (docs/accuracy.md): the
@@ -96,7 +113,7 @@ struct TimeStepOptions {
   /// What a checkpoint keeps (checkpoint/state_archive.hpp).
   template <class Archive>
   void visit_state(Archive& archive) {
-    archive(steps_per_contact, skin, near_margin, threads, overlap_limit);
+    archive(steps_per_contact, skin, near_margin, threads, thread_shares, overlap_limit);
   }
 };
 
@@ -473,6 +490,16 @@ class TimeSteppedEngine {
     for (const VerletList<S>& list : team_->shares.outer) total += list.pair_count();
     return total;
   }
+  /// The spheres each thread owns now (its band), in thread order: one entry, every sphere, on
+  /// one thread. With ThreadShares::by_speed they show how the threads' speeds compared.
+  [[nodiscard]] std::vector<Index> thread_spheres() const {
+    if (!team_) return {particles_.size()};
+    std::vector<Index> counts;
+    for (int t = 0; t < threads_; ++t) {
+      counts.push_back(team_->shares.end_of(t) - team_->shares.begin_of(t));
+    }
+    return counts;
+  }
   /// How often the neighbour lists were renewed since the start: the skin's cost side
   /// (docs/accuracy.md).
   struct ListRefreshes {
@@ -610,7 +637,9 @@ class TimeSteppedEngine {
           barrier(threads),
           scratch(n),
           scratch_order(std::size_t(n)),
-          user_view(n) {}
+          user_view(n),
+          busy(std::size_t(threads)),
+          weights(std::size_t(threads), 1.0) {}
     detail::SpatialShares<S> shares;
     detail::SpinBarrier barrier;
     Store scratch;  // the spheres in their new order, during a renumbering
@@ -628,6 +657,24 @@ class TimeSteppedEngine {
     std::exception_ptr failure;
     // The probe's copies fed by threads 1, 2, …, added into the probe after each run.
     std::vector<Probe> thread_probes;
+    // Shares by speed (ThreadShares::by_speed): each thread's clock, on a cache line of its
+    // own since it is written at every barrier, and the bands' weights that came of it. A
+    // thread's working time is its time in the team less its waits at barriers, so thread 0's
+    // serial parts count as its work: it gets fewer spheres for them.
+    struct alignas(64) Busy {
+      double seconds = 0;  // worked since the last rebuild, up to `mark`
+      std::chrono::steady_clock::time_point mark;  // since when `waited` counts
+      double waited = 0;   // at barriers since `mark`
+      // Adds the time since `mark`, less the waits, to `seconds`, and starts counting anew.
+      void settle() {
+        const auto now = std::chrono::steady_clock::now();
+        seconds += std::chrono::duration<double>(now - mark).count() - waited;
+        mark = now;
+        waited = 0;
+      }
+    };
+    std::vector<Busy> busy;
+    std::vector<double> weights;
   };
 
   static constexpr int no_kick = 0;
@@ -674,6 +721,12 @@ class TimeSteppedEngine {
     require_in_range("skin", options.skin, S(0), S(2), "[0, 2] (in diameters)");
     require_in_range("near_margin", options.near_margin, S(0), S(2), "[0, 2] (in diameters)");
     require_in_range("threads", options.threads, 1, 1024, "[1, 1024]");
+    if (options.thread_shares != ThreadShares::equal &&
+        options.thread_shares != ThreadShares::by_speed) {
+      throw ParameterError("thread_shares", "granlayer: parameter 'thread_shares' = " +
+                                                std::to_string(int(options.thread_shares)) +
+                                                " is not a ThreadShares; allowed: equal, by_speed");
+    }
     // The smallest normal number stands for "above 0": no limit below it means anything.
     require_in_range("overlap_limit", options.overlap_limit, std::numeric_limits<S>::min(), S(1),
                      "(0, 1] (in diameters)");
@@ -1173,7 +1226,18 @@ class TimeSteppedEngine {
     }
   }
 
-  void team_barrier() { team_->barrier.arrive_and_wait(); }
+  void team_barrier() {
+#if defined(_OPENMP)
+    if (by_speed()) {
+      const auto start = std::chrono::steady_clock::now();
+      team_->barrier.arrive_and_wait();
+      team_->busy[std::size_t(omp_get_thread_num())].waited +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return;
+    }
+#endif
+    team_->barrier.arrive_and_wait();
+  }
 
   // run() on several threads, in one team for all `count` steps. Thread 0 does the serial
   // parts (the clock, the tallies, the forcing) while the others wait at the next barrier.
@@ -1182,6 +1246,10 @@ class TimeSteppedEngine {
     team_->failure = nullptr;
     in_team([&](int t) {
       SphereTally& mine = tallies_[std::size_t(t)];
+      if (by_speed()) {
+        team_->busy[std::size_t(t)].mark = std::chrono::steady_clock::now();
+        team_->busy[std::size_t(t)].waited = 0;
+      }
       {
         const std::array<bool, 2> moved =
             kick_drift_range(team_->shares.moved_begin(t), team_->shares.moved_end(t), dt_ / 2, t);
@@ -1226,6 +1294,7 @@ class TimeSteppedEngine {
           });
         }
       }
+      if (by_speed()) team_->busy[std::size_t(t)].settle();
     });
     if constexpr (probing && probe_merges) {
       for (Probe& copy : team_->thread_probes) {
@@ -1257,6 +1326,7 @@ class TimeSteppedEngine {
   // threads' runs of cells chosen anew, then each thread lists its own pairs.
   void shared_rebuild(int t) {
     detail::SpatialShares<S>& shares = team_->shares;
+    if (by_speed()) team_->busy[std::size_t(t)].settle();  // read by thread 0 below
     fold_into_box(shares.moved_begin(t), shares.moved_end(t));
     for (Index i = shares.moved_begin(t); i < shares.moved_end(t); ++i) {
       shares.cells[std::size_t(i)] = shares.grid.cell_of(particles_.positions().col(i));
@@ -1264,7 +1334,12 @@ class TimeSteppedEngine {
     team_barrier();
     if (t == 0) {
       shares.grid.rebuild_from_cells(shares.cells);
-      shares.choose_shares();
+      if (by_speed()) {
+        weigh_shares_by_speed();
+        shares.choose_shares(team_->weights);
+      } else {
+        shares.choose_shares();
+      }
     }
     team_barrier();
     const std::span<const Index> source = shares.grid.cell_order();
@@ -1289,6 +1364,23 @@ class TimeSteppedEngine {
                           shares.first_cell[std::size_t(t) + 1], begin, end);
     if (use_near_) refresh_own_near_list(t);
     shares.collect_foreign(t, tallies_[std::size_t(t)].flags);
+  }
+
+  [[nodiscard]] bool by_speed() const { return options_.thread_shares == ThreadShares::by_speed; }
+
+  // The bands' weights from the threads' speeds since the last rebuild (thread 0, between
+  // barriers), and the clocks restarted.
+  void weigh_shares_by_speed() {
+    const detail::SpatialShares<S>& shares = team_->shares;
+    const auto t_count = std::size_t(threads_);
+    std::vector<double> seconds(t_count);
+    std::vector<Index> spheres(t_count);
+    for (std::size_t t = 0; t < t_count; ++t) {
+      seconds[t] = team_->busy[t].seconds;
+      spheres[t] = shares.end_of(int(t)) - shares.begin_of(int(t));
+      team_->busy[t].seconds = 0;
+    }
+    detail::update_speed_weights(team_->weights, seconds, spheres);
   }
 
   // One force evaluation by thread t (see engine/detail/spatial_shares.hpp): the contacts of

@@ -19,6 +19,7 @@
 /// user's order.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -29,6 +30,30 @@
 #include "granlayer/neighbor/verlet_list.hpp"
 
 namespace granlayer::detail {
+
+/// Weights for the threads' next shares, from the last: thread t worked `seconds[t]` on its
+/// `spheres[t]` spheres, all over the same steps. Its new weight is its speed, spheres[t] /
+/// seconds[t], over the threads' mean speed, averaged half and half with its old weight (the
+/// timing of a few steps is noisy, and bands that follow every flicker would keep moving), and
+/// kept within [1/4, 4]; the weights are scaled to a mean of 1. Nothing changes when a thread
+/// has no time or no spheres to show.
+inline void update_speed_weights(std::span<double> weights, std::span<const double> seconds,
+                                 std::span<const Index> spheres) {
+  const std::size_t count = weights.size();
+  std::vector<double> speed(count);
+  double mean = 0;
+  for (std::size_t t = 0; t < count; ++t) {
+    if (!(seconds[t] > 0) || spheres[t] <= 0) return;
+    speed[t] = double(spheres[t]) / seconds[t];
+    mean += speed[t] / double(count);
+  }
+  double total = 0;
+  for (std::size_t t = 0; t < count; ++t) {
+    weights[t] = std::clamp(0.5 * weights[t] + 0.5 * speed[t] / mean, 0.25, 4.0);
+    total += weights[t];
+  }
+  for (double& w : weights) w *= double(count) / total;
+}
 
 template <class S>
 class SpatialShares {
@@ -66,16 +91,24 @@ class SpatialShares {
   [[nodiscard]] Index moved_end(int t) const { return first_moved[std::size_t(t) + 1]; }
 
   /// After `grid` was rebuilt on the present positions: the cell runs of the threads, each
-  /// with about as many spheres as the others (whole cells: a cell is never split).
-  void choose_shares() {
+  /// with about as many spheres as the others, or with `weights` (one per thread, > 0), shares
+  /// in proportion to them (whole cells: a cell is never split).
+  void choose_shares(std::span<const double> weights = {}) {
     const int t_count = threads();
     const Index n = Index(cells.size());
     const Index cell_total = grid.cell_count();
     first_cell[0] = 0;
     first_cell[std::size_t(t_count)] = cell_total;
+    double total = 0;
+    for (const double w : weights) total += w;
+    double below = 0;  // the weights of the threads before t
     Index c = 0;
     for (int t = 1; t < t_count; ++t) {
-      const Index target = n * t / t_count;
+      Index target = n * t / t_count;
+      if (!weights.empty()) {
+        below += weights[std::size_t(t - 1)];
+        target = std::clamp(Index(std::llround(double(n) * below / total)), Index(0), n);
+      }
       while (c < cell_total && grid.first_in(c) < target) ++c;
       first_cell[std::size_t(t)] = c;
     }
