@@ -85,12 +85,11 @@ auto make_engine(TimeStepOptions<> options = {}) {
   if constexpr (Store::template has<field::AngularVelocity>) {
     store.angular_velocities() = settled.angular_velocities();
   }
-  const auto law = SpringDashpot<>::paper();
   Contact contacts{};
   if constexpr (Contact::has_shear) {
-    contacts = law;
+    contacts = SpringDashpot<>::paper();
   } else {
-    contacts = {.sphere = law.sphere, .plate = law.plate};
+    contacts = SmoothSpringDashpot<>::paper();
   }
   typename Policies::probe probe = [] {
     if constexpr (std::is_same_v<typename Policies::probe, PlateWorkMap<>>) {

@@ -80,8 +80,7 @@ TimeSteppedEngine<Policies> soft_layer() {
   if constexpr (std::is_same_v<typename Policies::contacts, SpringDashpot<>>) {
     contacts = SpringDashpot<>::paper();
   } else {
-    const SpringDashpot<> paper = SpringDashpot<>::paper();
-    contacts = {.sphere = paper.sphere, .plate = paper.plate};
+    contacts = SmoothSpringDashpot<>::paper();
   }
   TimeSteppedEngine<Policies> engine(store, slab, contacts, TimeStepOptions<>{},
                                      VibratedPlates<>::from_acceleration(gamma_accel, frequency, g),

@@ -59,8 +59,7 @@ Start start(int seed) {
 // The paper's contacts without shear, with each contact `shorter` times shorter at the same
 // restitution (Y × shorter², γ × shorter).
 Reading soft_run(int seed, double shorter) {
-  const SpringDashpot<> paper = SpringDashpot<>::paper();
-  SmoothSpringDashpot<> contacts{.sphere = paper.sphere, .plate = paper.plate};
+  SmoothSpringDashpot<> contacts = SmoothSpringDashpot<>::paper();
   for (NormalContact<>* c : {&contacts.sphere, &contacts.plate}) {
     c->young *= shorter * shorter;
     c->damping *= shorter;

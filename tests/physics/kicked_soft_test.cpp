@@ -37,10 +37,7 @@ struct KickedGas : SmoothFree {
   using forcing = TimedKicks<Rule>;
 };
 
-SmoothSpringDashpot<> paper_smooth() {
-  const SpringDashpot<> paper = SpringDashpot<>::paper();
-  return {.sphere = paper.sphere, .plate = paper.plate};
-}
+SmoothSpringDashpot<> paper_smooth() { return SmoothSpringDashpot<>::paper(); }
 
 // dt of the paper's contacts at the default 50 steps per contact.
 double paper_dt() { return paper_smooth().contact_time() / TimeStepOptions<>{}.steps_per_contact; }

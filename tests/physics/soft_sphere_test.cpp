@@ -257,8 +257,7 @@ TEST_CASE("Sphere–sphere forces conserve horizontal momentum") {
   SoftSphereStore<> store(200);
   store.positions() = lattice_placement(slab, 200, random);
   thermal_velocities(store.velocities(), 1e-3, random);
-  auto law = SpringDashpot<>::paper();
-  const SmoothSpringDashpot<> smooth{.sphere = law.sphere, .plate = law.plate};
+  const auto smooth = SmoothSpringDashpot<>::paper();
   // Smooth plates push along z only, so the x–y momentum is the pairs' alone.
   TimeSteppedEngine<SmoothFree> engine(store, slab, smooth);
   const Vec3<double> p0 = engine.particles().velocities().rowwise().sum();

@@ -427,7 +427,7 @@ TEST_CASE("A sphere driven deep into a plate stops the run, naming the sphere an
     const double up = plate == 0 ? 1.0 : -1.0;
     store.positions().col(0) << 4 * sigma, 4 * sigma, plate == 0 ? 0.5 * sigma : 1.25 * sigma;
     store.velocities().col(0) << 0, 0, -up * 1.0;
-    const SmoothSpringDashpot<> smooth{.sphere = law.sphere, .plate = law.plate};
+    const auto smooth = SmoothSpringDashpot<>::paper();
     TimeSteppedEngine<SmoothFree> engine(store, square_slab(8), smooth);
     CAPTURE(plate);
     try {
@@ -569,8 +569,7 @@ TEST_CASE("A sphere pushed through a plate stops the run with the time and the s
   SoftSphereStore<> store(1);
   store.positions().col(0) << 4 * sigma, 4 * sigma, 0.875 * sigma;
   store.velocities().col(0) << 0, 0, -1e3;  // far beyond what the soft plate can stop
-  const auto law = SpringDashpot<>::paper();
-  const SmoothSpringDashpot<> smooth{.sphere = law.sphere, .plate = law.plate};
+  const auto smooth = SmoothSpringDashpot<>::paper();
   TimeSteppedEngine<SmoothFree> engine(store, square_slab(8), smooth);
   try {
     engine.run(100);
@@ -589,8 +588,7 @@ TEST_CASE("On several threads an escaping sphere is named by the user's number")
   SoftSphereStore<> store(150);
   store.positions() = lattice_placement(slab, 150, random);
   store.velocities().col(37) << 0, 0, -1e3;
-  const auto law = SpringDashpot<>::paper();
-  const SmoothSpringDashpot<> smooth{.sphere = law.sphere, .plate = law.plate};
+  const auto smooth = SmoothSpringDashpot<>::paper();
   for (const int threads : {1, 2}) {
     INFO("threads = " << threads);
     TimeSteppedEngine<SmoothFree> engine(store, slab, smooth, {.threads = threads});

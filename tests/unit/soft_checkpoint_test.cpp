@@ -101,8 +101,7 @@ TEST_CASE("a restarted soft-sphere run continues bit for bit", "[checkpoint]") {
     SoftSphereStore<> store(100);
     store.positions() = lattice_placement(slab, 100, random);
     thermal_velocities(store.velocities(), 1e-2, random);
-    const SpringDashpot<> paper = SpringDashpot<>::paper();
-    TimeSteppedEngine<SmoothTotals> engine(store, slab, {.sphere = paper.sphere, .plate = paper.plate});
+    TimeSteppedEngine<SmoothTotals> engine(store, slab, SmoothSpringDashpot<>::paper());
     check_restart_is_exact(engine, "smooth");
   }
   SECTION("vibrated rough spheres with an energy map, on two threads") {
@@ -125,16 +124,14 @@ TEST_CASE("a restarted soft-sphere run continues bit for bit", "[checkpoint]") {
   // About 0.6 pair kicks per step.
   const TimedKickOptions kicks{.kick = 0.01, .rate = 600};
   SECTION("smooth spheres with global kicks and plate work totals") {
-    const SpringDashpot<> paper = SpringDashpot<>::paper();
     TimeSteppedEngine<KickedTotals<GlobalKick>> engine(
-        kicked_store(SoftSphereStore<>(200)), slab, {.sphere = paper.sphere, .plate = paper.plate},
+        kicked_store(SoftSphereStore<>(200)), slab, SmoothSpringDashpot<>::paper(),
         {}, {}, {}, {}, TimedKicks<GlobalKick>(kicks), 9);
     check_restart_is_exact(engine, "global_kicks");
   }
   SECTION("smooth spheres with local kicks and plate work totals") {
-    const SpringDashpot<> paper = SpringDashpot<>::paper();
     TimeSteppedEngine<KickedTotals<LocalKick>> engine(
-        kicked_store(SoftSphereStore<>(200)), slab, {.sphere = paper.sphere, .plate = paper.plate},
+        kicked_store(SoftSphereStore<>(200)), slab, SmoothSpringDashpot<>::paper(),
         {}, {}, {}, {}, TimedKicks<LocalKick>(kicks), 9);
     check_restart_is_exact(engine, "local_kicks");
   }
@@ -151,10 +148,9 @@ TEST_CASE("the same seed gives the same kicks, another seed others", "[checkpoin
   Random random(5);
   SoftSphereStore<> store(200);
   store.positions() = lattice_placement(slab, 200, random);
-  const SpringDashpot<> paper = SpringDashpot<>::paper();
   const auto run = [&](std::uint64_t seed) {
     TimeSteppedEngine<KickedTotals<GlobalKick>> engine(
-        store, slab, {.sphere = paper.sphere, .plate = paper.plate}, {}, {}, {}, {},
+        store, slab, SmoothSpringDashpot<>::paper(), {}, {}, {}, {},
         TimedKicks<GlobalKick>(TimedKickOptions{.kick = 0.01, .rate = 600}), seed);
     engine.run(200);
     return engine;

@@ -87,3 +87,13 @@ TEST_CASE("The contact force splits into the normal spring-dashpot and the shear
   CHECK(smooth.tangential.isZero());
   CHECK_THAT(smooth.normal.z(), WithinRel(f.normal.z(), 1e-14));
 }
+
+TEST_CASE("The paper's smooth contacts are its rough ones without the shear") {
+  // NOTES.md: Y = Y_w = 1e7 s⁻², γ_n = γ_nw = 200 s⁻¹.
+  constexpr SmoothSpringDashpot<> smooth = SmoothSpringDashpot<>::paper();
+  CHECK(smooth.sphere.young == 1e7);
+  CHECK(smooth.sphere.damping == 200);
+  CHECK(smooth.plate.young == 1e7);
+  CHECK(smooth.plate.damping == 200);
+  CHECK(smooth.contact_time() == SpringDashpot<>::paper().contact_time());
+}

@@ -97,6 +97,13 @@ struct SmoothSpringDashpot {
 
   NormalContact<S> sphere;  ///< Between two spheres: Y (1/time²), γ_n (1/time).
   NormalContact<S> plate;   ///< Between a sphere and a plate: Y_w, γ_nw.
+
+  /// The reference paper's normal contacts (SpringDashpot::paper() without its shear).
+  static constexpr SmoothSpringDashpot paper() {
+    const SpringDashpot<S> rough = SpringDashpot<S>::paper();
+    return {.sphere = rough.sphere, .plate = rough.plate};
+  }
+
   /// What a checkpoint keeps (checkpoint/state_archive.hpp).
   template <class Archive>
   void visit_state(Archive& archive) {
