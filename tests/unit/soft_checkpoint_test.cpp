@@ -144,6 +144,41 @@ TEST_CASE("a restarted soft-sphere run continues bit for bit", "[checkpoint]") {
   }
 }
 
+TEST_CASE("a restarted run with shares by speed agrees with the straight one to rounding",
+          "[checkpoint]") {
+  // The bands follow the timing, so no two runs sum the forces at the same edges: the restart
+  // is held to the thread-count test's bound, not bit for bit (physics/soft_sphere_test.cpp).
+  Random random(3);
+  RoughSphereStore<> store(100);
+  store.positions() = lattice_placement(slab, 100, random);
+  thermal_velocities(store.velocities(), 1e-4, random);
+  using Engine = TimeSteppedEngine<Mapped>;
+  Engine straight(store, slab, SpringDashpot<>::paper(),
+                  {.threads = 2, .thread_shares = ThreadShares::by_speed},
+                  VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
+                  PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
+  constexpr Index half = 1234;
+  Engine interrupted = straight;
+  straight.run(half);
+  straight.run(half);
+  interrupted.run(half);
+  const auto file = scratch_file("soft_by_speed");
+  save_checkpoint(file, interrupted);
+  Engine resumed = load_checkpoint<Engine>(file);
+  std::filesystem::remove(file);
+  resumed.run(half);
+  CHECK(resumed.time() == straight.time());
+#if defined(_OPENMP)
+  CHECK(resumed.thread_spheres().size() == 2);
+#endif
+  const double difference =
+      (resumed.particles().positions() - straight.particles().positions()).cwiseAbs().maxCoeff();
+  CAPTURE(difference / sigma);
+  CHECK(difference < 1e-9 * sigma);
+  CHECK_THAT(resumed.energy_accounts().plate_work[0],
+             Catch::Matchers::WithinRel(straight.energy_accounts().plate_work[0], 1e-9));
+}
+
 TEST_CASE("the same seed gives the same kicks, another seed others", "[checkpoint]") {
   Random random(5);
   SoftSphereStore<> store(200);
