@@ -765,6 +765,12 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
               "%d thread%s), %.3f s in all\n",
               scene.time, scene.settle, r.steps, r.wall_seconds, rate / 1e6, r.threads,
               r.threads == 1 ? "" : "s", r.wall_seconds_total);
+  if (r.thread_spheres.size() > 1) {
+    std::string bands;
+    for (const Index count : r.thread_spheres) bands += (bands.empty() ? "" : "/") + std::to_string(count);
+    std::printf("threads' bands at the end: %s spheres (%s)\n", bands.c_str(),
+                scene.thread_shares == "by-speed" ? "shares by speed" : "equal shares");
+  }
   std::printf("T horizontal = %.6g m^2/s^2, vertical = %.6g m^2/s^2 (%td snapshots)\n",
               r.temperature_horizontal, r.temperature_vertical, r.samples);
   std::printf("power in = %.6g W (%.6g W/kg; bottom %.6g, lid %.6g); dissipated in pairs "
