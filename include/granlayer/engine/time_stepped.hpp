@@ -31,8 +31,8 @@
 /// work, which is F·v dt on the velocities the forces saw.
 
 #include <algorithm>
-#include <chrono>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <exception>
