@@ -685,6 +685,13 @@ void write_positions(const std::string& path, const Results& results) {
 
 
 // `record`: the JSON fields naming the library version and the effective scene.
+// The threads' band sizes, `separator` between them.
+std::string joined(const std::vector<Index>& counts, const char* separator) {
+  std::string text;
+  for (const Index count : counts) text += (text.empty() ? "" : separator) + std::to_string(count);
+  return text;
+}
+
 void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
            const std::string& record) {
   const SpringDashpot<>& law = setup.contacts;
@@ -708,10 +715,6 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
                   setup.kicks.kick, setup.kicks.rate, r.kicks, r.power_kicks);
   }
   if (json) {
-    std::string owned;
-    for (const Index count : r.thread_spheres) {
-      owned += (owned.empty() ? "" : ", ") + std::to_string(count);
-    }
     std::printf(
         "{\"n\": %td, \"l\": %.10g, \"gap\": %.10g, \"diameter\": %.10g, \"lx\": %.10g, "
         "\"height\": %.10g, \"density\": %.10g, \"frequency\": %.10g, \"amplitude\": %.10g, "
@@ -740,7 +743,8 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
         e_wall, tc, tc_wall, scene.steps_per_contact, scene.skin, scene.overlap_limit,
         r.max_overlap, r.dt, scene.settle, scene.time,
         scene.sample_every, r.samples, static_cast<unsigned long long>(scene.seed), r.threads,
-        scene.thread_shares.c_str(), owned.c_str(), scene.material_density, setup.mass, r.settle_steps, r.steps, r.sim_time, r.wall_seconds,
+        scene.thread_shares.c_str(), joined(r.thread_spheres, ", ").c_str(),
+        scene.material_density, setup.mass, r.settle_steps, r.steps, r.sim_time, r.wall_seconds,
         r.wall_seconds_stepping, r.wall_seconds_total, rate, r.temperature_horizontal,
         r.temperature_vertical, r.power_in, r.power_in / setup.mass, r.power_in_bottom,
         r.power_in_lid, r.power_drive, r.power_dissipated_pairs, r.power_dissipated_plates,
@@ -766,9 +770,7 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
               scene.time, scene.settle, r.steps, r.wall_seconds, rate / 1e6, r.threads,
               r.threads == 1 ? "" : "s", r.wall_seconds_total);
   if (r.thread_spheres.size() > 1) {
-    std::string bands;
-    for (const Index count : r.thread_spheres) bands += (bands.empty() ? "" : "/") + std::to_string(count);
-    std::printf("threads' bands at the end: %s spheres (%s)\n", bands.c_str(),
+    std::printf("threads' bands at the end: %s spheres (%s)\n", joined(r.thread_spheres, "/").c_str(),
                 scene.thread_shares == "by-speed" ? "shares by speed" : "equal shares");
   }
   std::printf("T horizontal = %.6g m^2/s^2, vertical = %.6g m^2/s^2 (%td snapshots)\n",

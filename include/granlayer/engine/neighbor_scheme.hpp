@@ -41,12 +41,12 @@ template <class N>
 concept EventNeighborScheme =
     std::default_initializable<N> &&
     requires(N n, const N cn, Index i, const Vec3<double>& r, int code, double tolerance) {
-      { cn.exit_time(i, r, r, code, tolerance) } -> std::convertible_to<double>;
       { N::name } -> std::convertible_to<const char*>;
       n.setup(Slab<double>{}, i);
       n.insert(i, r);
       cn.for_each_candidate(i, detail::CandidateSink{});
       { cn.exit_time(i, r, r, code) } -> std::convertible_to<double>;
+      { cn.exit_time(i, r, r, code, tolerance) } -> std::convertible_to<double>;  // a horizon
       { n.exit(i, code, r, detail::PositionSource{}) } -> std::convertible_to<Vec3<double>>;
       cn.check(i, r, tolerance);
     };

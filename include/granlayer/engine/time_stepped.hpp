@@ -665,7 +665,12 @@ class TimeSteppedEngine {
       double seconds = 0;  // worked since the last rebuild, up to `mark`
       std::chrono::steady_clock::time_point mark;  // since when `waited` counts
       double waited = 0;   // at barriers since `mark`
-      // Adds the time since `mark`, less the waits, to `seconds`, and starts counting anew.
+      // Counts from now, dropping what came since `mark` (the time between runs is no work).
+      void restart() {
+        mark = std::chrono::steady_clock::now();
+        waited = 0;
+      }
+      // Adds the time since `mark`, less the waits, to `seconds`, and counts from now.
       void settle() {
         const auto now = std::chrono::steady_clock::now();
         seconds += std::chrono::duration<double>(now - mark).count() - waited;
@@ -1246,10 +1251,7 @@ class TimeSteppedEngine {
     team_->failure = nullptr;
     in_team([&](int t) {
       SphereTally& mine = tallies_[std::size_t(t)];
-      if (by_speed()) {
-        team_->busy[std::size_t(t)].mark = std::chrono::steady_clock::now();
-        team_->busy[std::size_t(t)].waited = 0;
-      }
+      if (by_speed()) team_->busy[std::size_t(t)].restart();
       {
         const std::array<bool, 2> moved =
             kick_drift_range(team_->shares.moved_begin(t), team_->shares.moved_end(t), dt_ / 2, t);
@@ -1369,18 +1371,14 @@ class TimeSteppedEngine {
   [[nodiscard]] bool by_speed() const { return options_.thread_shares == ThreadShares::by_speed; }
 
   // The bands' weights from the threads' speeds since the last rebuild (thread 0, between
-  // barriers), and the clocks restarted.
+  // barriers), and the working times counted afresh.
   void weigh_shares_by_speed() {
-    const detail::SpatialShares<S>& shares = team_->shares;
-    const auto t_count = std::size_t(threads_);
-    std::vector<double> seconds(t_count);
-    std::vector<Index> spheres(t_count);
-    for (std::size_t t = 0; t < t_count; ++t) {
-      seconds[t] = team_->busy[t].seconds;
-      spheres[t] = shares.end_of(int(t)) - shares.begin_of(int(t));
-      team_->busy[t].seconds = 0;
+    std::vector<double> seconds;
+    for (auto& busy : team_->busy) {
+      seconds.push_back(busy.seconds);
+      busy.seconds = 0;
     }
-    detail::update_speed_weights(team_->weights, seconds, spheres);
+    detail::update_speed_weights(team_->weights, seconds, thread_spheres());
   }
 
   // One force evaluation by thread t (see engine/detail/spatial_shares.hpp): the contacts of
