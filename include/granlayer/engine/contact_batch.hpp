@@ -28,9 +28,18 @@ namespace granlayer {
 class ContactBatch {
  public:
   static constexpr int capacity = 32;
-  // The kernel runs over whole groups of this many lanes (a multiple of every vector width in
-  // use); the unused lanes of the last group hold pairs at rest, which never collide.
-  static constexpr int lanes = 8;
+
+ private:
+  // The kernel works on packets of two doubles (one SSE2 or NEON register; a plain double
+  // where neither exists): a shell list at ρ = 0.75 holds about 7 candidates, and wider groups
+  // would spend more on padding the last one than they save (docs/performance.md). Eigen's
+  // packet functions are used directly, for selects that stay in vector registers: its array
+  // expressions turn `select` into a branch per lane, which mispredicts here.
+  using Packet = Eigen::internal::find_best_packet<double, 2>::type;
+
+ public:
+  /// Candidates computed together, the width of the kernel's vector registers.
+  static constexpr int lanes = Eigen::internal::unpacket_traits<Packet>::size;
 
   /// Adds candidate `who` at separation `r` = r_i − r_j with relative velocity `v` = v_i − v_j.
   /// The batch must not be full.
@@ -50,53 +59,75 @@ class ContactBatch {
 
   /// Lowers `best` to the earliest contact time (spheres touching at distance `contact`)
   /// among the candidates, setting `who` to that candidate, if any is earlier than `best`;
-  /// leaves both alone otherwise. Empties the batch.
+  /// leaves both alone otherwise. Of equal times the first candidate added wins. Empties the
+  /// batch.
   void take_earliest(double contact, double& best, std::int32_t& who) {
+    namespace simd = Eigen::internal;
     if (size_ == 0) return;
-    const int groups = (size_ + lanes - 1) / lanes;
-    const int padded = groups * lanes;
-    for (int k = size_; k < padded; ++k) {
-      const auto at = static_cast<std::size_t>(k);
-      rx_[at] = ry_[at] = rz_[at] = 1;
-      vx_[at] = vy_[at] = vz_[at] = 0;
+    // The lanes after the last candidate, at rest: they complete the last packet whether or
+    // not it needs them, which costs less than the branch that would decide.
+    for (int lane = 0; lane < lanes - 1; ++lane) {
+      const auto pad = static_cast<std::size_t>(size_ + lane);
+      rx_[pad] = ry_[pad] = rz_[pad] = 1;
+      vx_[pad] = vy_[pad] = vz_[pad] = 0;
     }
-    const double contact2 = contact * contact;
-    constexpr double never = std::numeric_limits<double>::infinity();
-    using Group = Eigen::Array<double, lanes, 1>;
-    Group earliest = Group::Constant(never);
-    for (int k = 0; k < padded; k += lanes) {
-      const auto column = [k](const Column& c) { return Group::Map(c.data() + k); };
-      const Group rx = column(rx_), ry = column(ry_), rz = column(rz_);
-      const Group vx = column(vx_), vy = column(vy_), vz = column(vz_);
-      const Group b = rx * vx + ry * vy + rz * vz;
-      const Group c = rx * rx + ry * ry + rz * rz - contact2;
-      const Group a = vx * vx + vy * vy + vz * vz;
-      const Group discriminant = b * b - a * c;
+    const Packet contact2 = simd::pset1<Packet>(contact * contact);
+    const Packet zero = simd::pset1<Packet>(0.0);
+    const Packet never = simd::pset1<Packet>(std::numeric_limits<double>::infinity());
+    const Packet step = simd::pset1<Packet>(double(lanes));
+    Packet earliest = never;
+    // Each lane keeps the index of its own earliest candidate (the first of equal times, by
+    // the strict comparison), so that no search for it follows: one would mispredict its exit.
+    Packet at = zero;
+    Packet index = simd::plset<Packet>(0.0);
+    for (int k = 0; k < size_; k += lanes) {
+      const auto u = static_cast<std::size_t>(k);
+      const Packet rx = simd::ploadu<Packet>(&rx_[u]), ry = simd::ploadu<Packet>(&ry_[u]);
+      const Packet rz = simd::ploadu<Packet>(&rz_[u]), vx = simd::ploadu<Packet>(&vx_[u]);
+      const Packet vy = simd::ploadu<Packet>(&vy_[u]), vz = simd::ploadu<Packet>(&vz_[u]);
+      const Packet b = simd::padd(simd::padd(simd::pmul(rx, vx), simd::pmul(ry, vy)), simd::pmul(rz, vz));
+      const Packet c = simd::psub(
+          simd::padd(simd::padd(simd::pmul(rx, rx), simd::pmul(ry, ry)), simd::pmul(rz, rz)), contact2);
+      const Packet a = simd::padd(simd::padd(simd::pmul(vx, vx), simd::pmul(vy, vy)), simd::pmul(vz, vz));
+      const Packet discriminant = simd::psub(simd::pmul(b, b), simd::pmul(a, c));
       // Approaching (b < 0) with a real root (D > 0; touching pairs have c ≤ 0, so D ≥ b² > 0).
-      // Eigen's sqrt is a vector instruction that needs no errno, unlike std::sqrt; lanes that
-      // miss compute a harmless value that the select throws away.
-      const Group root = discriminant.max(0.0).sqrt();
-      const Group t = (c / (root - b)).max(0.0);
-      const Group time = (b < 0.0 && discriminant > 0.0).select(t, never);
-      Group::Map(time_.data() + k) = time;
-      earliest = earliest.min(time);
+      // Lanes that miss compute a harmless value that the select throws away.
+      const Packet root = simd::psqrt(simd::pmax(discriminant, zero));
+      const Packet t = simd::pmax(simd::pdiv(c, simd::psub(root, b)), zero);
+      const Packet hits = simd::pand(simd::pcmp_lt(b, zero), simd::pcmp_lt(zero, discriminant));
+      const Packet time = simd::pselect(hits, t, never);
+      const Packet earlier = simd::pcmp_lt(time, earliest);
+      at = simd::pselect(earlier, index, at);
+      earliest = simd::pselect(earlier, time, earliest);
+      index = simd::padd(index, step);
     }
-    // The minimum by vector reduction, then its first lane: a search by comparing each lane
-    // with the best so far would mispredict a branch on most batches.
-    const double first = earliest.minCoeff();
-    if (first < best) {
-      int k = 0;
-      while (time_[static_cast<std::size_t>(k)] != first) ++k;
-      best = first;
-      who = who_[static_cast<std::size_t>(k)];
+    // Across the lanes: the earliest time, and of equal times the lowest index. Which lane and
+    // whether it beats `best` are as random as the candidates, so both are taken by arithmetic
+    // rather than by branches.
+    alignas(16) std::array<double, lanes> times{}, indices{};
+    simd::pstoreu(times.data(), earliest);
+    simd::pstoreu(indices.data(), at);
+    double first = times[0];
+    double first_at = indices[0];
+    for (int lane = 1; lane < lanes; ++lane) {
+      const auto l = static_cast<std::size_t>(lane);
+      const double wins =
+          double((times[l] < first) | ((times[l] == first) & (indices[l] < first_at)));
+      first_at += wins * (indices[l] - first_at);
+      first = std::min(first, times[l]);
     }
+    const std::int32_t candidate = who_[static_cast<std::size_t>(static_cast<int>(first_at))];
+    const std::int32_t take = -std::int32_t(first < best);  // all ones or zero (a ?: branches)
+    who = (candidate & take) | (who & ~take);
+    best = std::min(first, best);
     size_ = 0;
   }
 
  private:
-  using Column = std::array<double, capacity>;
+  // Room for the pad lanes of a full batch.
+  using Column = std::array<double, capacity + lanes>;
   int size_ = 0;
-  Column rx_{}, ry_{}, rz_{}, vx_{}, vy_{}, vz_{}, time_{};
+  Column rx_{}, ry_{}, rz_{}, vx_{}, vy_{}, vz_{};
   std::array<std::int32_t, capacity> who_{};
 };
 

@@ -40,16 +40,16 @@ inline double pair_collision_time(const Vec3<double>& r, const Vec3<double>& v, 
 /// `z_max` (moving up), or `never`; `plate` is set to 0 (bottom) or 1 (top). A centre already
 /// beyond the plate it moves toward (by rounding) hits it now.
 inline double plate_collision_time(double z, double vz, double z_min, double z_max, int& plate) {
-  if (vz < 0) {
-    plate = 0;
-    return std::max(0.0, (z_min - z) / vz);
+  if (vz == 0) {
+    plate = -1;
+    return never;
   }
-  if (vz > 0) {
-    plate = 1;
-    return std::max(0.0, (z_max - z) / vz);
-  }
-  plate = -1;
-  return never;
+  // Up or down is as random as the collisions before: the plate is picked by an index, not by
+  // a branch that would mispredict half the time.
+  const int up = int(vz > 0);
+  const double heights[2] = {z_min, z_max};
+  plate = up;
+  return std::max(0.0, (heights[up] - z) / vz);
 }
 
 /// Time from now until a coordinate `x` moving at `vx` leaves the interval [lo, hi), or

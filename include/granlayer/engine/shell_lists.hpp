@@ -224,6 +224,11 @@ class ShellLists {
     const Vec3<double> ci = centre_of(i);
     const std::array<int, 3> at = members_.coordinates(members_.cell_of(i));
     std::array<int, 3> low{}, high{};
+    const double range2 = range_ * range_;
+    // (Sized here, not in setup: a restored checkpoint brings its capacity but no scratch.)
+    if (near_.size() < std::size_t(capacity_) + 2) near_.assign(std::size_t(capacity_) + 2, 0);
+    std::uint64_t* near = near_.data();
+    int found = 0;
     for (int a = 0; a < 3; ++a) {
       // With fewer than three cells along an axis every cell is adjacent: visit each once.
       low[std::size_t(a)] = counts_[std::size_t(a)] >= 3 ? -1 : 0;
@@ -249,15 +254,20 @@ class ShellLists {
           }
           const std::uint8_t code = shift_code(periods);
           const Vec3<double> image_of_i = ci - shifts_[code];
+          // About a third of the spheres tested are near, in no pattern a branch predictor can
+          // learn: every one is written to the scratch list, and only the near ones advance it.
           for (std::int32_t j = members_.first(members_.flat(to)); j >= 0; j = members_.next(j)) {
-            if (j == i) continue;
             Vec3<double> d = image_of_i - centre_of(j);
             if (planar_) d.z() = 0;
-            if (d.squaredNorm() < range_ * range_) f(j, code);
+            near[std::size_t(found)] = entry(j, code);
+            found += int(d.squaredNorm() < range2) & int(j != std::int32_t(i));
+            found = std::min(found, capacity_ + 1);
           }
         }
       }
     }
+    if (found > capacity_) overflow();
+    for (int k = 0; k < found; ++k) f(partner_of(near[std::size_t(k)]), shift_of(near[std::size_t(k)]));
   }
 
   void add_pair(Index i, std::int32_t j, std::uint8_t shift) {
@@ -267,11 +277,12 @@ class ShellLists {
   void append(Index i, std::uint64_t word) {
     std::uint64_t* block = block_of(i);
     std::uint64_t& count = block[length_word];
-    if (count == std::uint64_t(capacity_)) {
-      throw RuntimeError("granlayer: a neighbour list overflowed (" + std::to_string(capacity_) +
-                         " entries): spheres overlap or the skin is too large");
-    }
+    if (count == std::uint64_t(capacity_)) overflow();
     block[head_words + count++] = word;
+  }
+  [[noreturn]] void overflow() const {
+    throw RuntimeError("granlayer: a neighbour list overflowed (" + std::to_string(capacity_) +
+                       " entries): spheres overlap or the skin is too large");
   }
   void remove_entry(std::int32_t owner, std::int32_t partner) {
     std::uint64_t* block = block_of(owner);
@@ -316,6 +327,8 @@ class ShellLists {
   std::vector<std::uint64_t> words_;  // one block of stride_ words per sphere
   std::array<Vec3<double>, 27> shifts_{};
   detail::CellMembership members_;
+  // Scratch of for_each_centre_near: one slot more than a list holds, the overflow's.
+  mutable std::vector<std::uint64_t> near_;
 };
 
 }  // namespace granlayer
