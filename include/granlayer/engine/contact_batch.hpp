@@ -61,7 +61,7 @@ class ContactBatch {
   /// among the candidates, setting `who` to that candidate, if any is earlier than `best`;
   /// leaves both alone otherwise. Of equal times the first candidate added wins. Empties the
   /// batch.
-  void take_earliest(double contact, double& best, std::int32_t& who) {
+  [[gnu::always_inline]] inline void take_earliest(double contact, double& best, std::int32_t& who) {
     namespace simd = Eigen::internal;
     if (size_ == 0) return;
     // The lanes after the last candidate, at rest: they complete the last packet whether or

@@ -678,29 +678,52 @@ class EventDrivenEngine {
     });
   }
 
+  // A prediction between gathering its candidates and scheduling its event.
+  struct Prediction {
+    Index sphere;
+    Vec3<double> r, v;  // the sphere's position (now) and velocity
+    double best;        // the earliest event found so far, from now
+    Event event;
+    std::int32_t partner;  // the candidate behind `best`, once the batch is emptied
+  };
+
   // Finds sphere i's earliest event from now and schedules it. i must be at the current time.
   void predict(Index i) {
-    bring_to_now(i);
-    const Vec3<double> ri = sphere(i).r;
-    const Vec3<double> vi = sphere(i).v;
-    double best = free_flight::never;
-    Event event;
+    Prediction p = gather_candidates(i, batch_);
+    batch_.take_earliest(geometry_.diameter, p.best, p.partner);
+    schedule_prediction(p);
+  }
 
+  // Both spheres of a collision: the two batches' roots are independent, so the processor
+  // overlaps their latencies when they are taken one after the other.
+  void predict_pair(Index i, Index j) {
+    Prediction p = gather_candidates(i, batch_);
+    Prediction q = gather_candidates(j, second_batch_);
+    batch_.take_earliest(geometry_.diameter, p.best, p.partner);
+    second_batch_.take_earliest(geometry_.diameter, q.best, q.partner);
+    schedule_prediction(p);
+    schedule_prediction(q);
+  }
+
+  // The first half of a prediction: still-plate times, and i's candidates into `batch` (a
+  // full batch is emptied into the result on the way).
+  Prediction gather_candidates(Index i, ContactBatch& batch) {
+    bring_to_now(i);
+    Prediction p{i, sphere(i).r, sphere(i).v, free_flight::never, Event{}, -1};
+    const Vec3<double>& ri = p.r;
+    const Vec3<double>& vi = p.v;
     if constexpr (PlateGeometry<G> && !curved_plate_times) {
       int plate = -1;
       const double t = free_flight::plate_collision_time(ri.z(), vi.z(), geometry_.z_min(),
                                                          geometry_.z_max(), plate);
-      if (t < best) {
-        best = t;
-        event = {EventKind::plate, plate, 0};
+      if (t < p.best) {
+        p.best = t;
+        p.event = {EventKind::plate, plate, 0};
       }
     }
-
     const double contact = geometry_.diameter;
     const double touching2 = contact * contact * (1 + 2e-9);  // within 1e-9 σ of contact
     const std::int32_t excluded = sphere(i).last_partner;
-    std::int32_t partner = -1;
-    ContactBatch& batch = batch_;
     neighbors_.for_each_candidate(i, [&](std::int32_t j, const Vec3<double>& shift) {
       const Sphere& other = spheres_[std::size_t(j)];
       const double dt = clock_ - other.time;
@@ -716,15 +739,22 @@ class EventDrivenEngine {
       const bool skip = j == excluded && other.last_partner == std::int32_t(i) &&
                         rij.squaredNorm() < touching2;
       batch.add(j, rij, skip ? Vec3<double>::Zero().eval() : (vi - vj).eval());
-      if (batch.full()) batch.take_earliest(contact, best, partner);
+      if (batch.full()) batch.take_earliest(contact, p.best, p.partner);
     });
-    batch.take_earliest(contact, best, partner);
-    if (partner >= 0) event = {EventKind::collision, partner, sphere(partner).counter};
+    return p;
+  }
+
+  // The second half: the region exit and moving-plate times, then the event into the queue.
+  void schedule_prediction(Prediction& p) {
+    const Index i = p.sphere;
+    double& best = p.best;
+    Event& event = p.event;
+    if (p.partner >= 0) event = {EventKind::collision, p.partner, sphere(p.partner).counter};
     {
       // After the candidates, so that a region exit later than their earliest contact need
       // not be timed exactly (a shell exit's root is then skipped).
       int code = 0;
-      const double t = neighbors_.exit_time(i, ri, vi, code, best);
+      const double t = neighbors_.exit_time(i, p.r, p.v, code, best);
       if (t < best) {
         best = t;
         event = {EventKind::cell_exit, code, 0};
@@ -733,7 +763,7 @@ class EventDrivenEngine {
     if constexpr (curved_plate_times) {
       // Last, so that the root search can stop at the earliest other event.
       int plate = -1;
-      const double t = curved_plate_time(ri.z(), vi.z(), best, plate);
+      const double t = curved_plate_time(p.r.z(), p.v.z(), best, plate);
       if (t < best) {
         best = t;
         event = {EventKind::plate, plate, 0};
@@ -795,8 +825,7 @@ class EventDrivenEngine {
       dissipation_.after_energy_input(view);
       deferred_ = {no_particle, no_particle};
     }
-    predict(i);
-    predict(j);
+    predict_pair(i, j);
   }
 
   // The earliest plate contact of a sphere at height z moving at vz now, before `horizon`, or
@@ -1080,7 +1109,7 @@ class EventDrivenEngine {
   std::vector<Event> events_;
 
   Neighbors neighbors_;
-  ContactBatch batch_;  // scratch of predict()
+  ContactBatch batch_, second_batch_;  // scratch of predictions
 
   // The global velocity scale (has_velocity_scale only): real velocity = factor × stored,
   // and real time runs as internal time / factor from (internal_base, real_base).
