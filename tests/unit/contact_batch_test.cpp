@@ -129,3 +129,31 @@ TEST_CASE("the batch keeps a better time already known and applies the edge rule
     REQUIRE(batched({{1.5 * x, -x}, {-1.5 * x, x}}, 1.0) == std::pair<double, int>{0.5, 0});
   }
 }
+
+TEST_CASE("of equal earliest times the first candidate wins, wherever it sits", "[contact_batch]") {
+  // Every size and every position of the earliest candidate, with copies of it (the same
+  // time, to the bit) at random later positions and later contacts before it: the lanes each
+  // keep their own earliest, so a tie across lanes and packets must still go to the first.
+  const Vec3<double> x(1, 0, 0);
+  const Candidate earliest{1.5 * x, -x};         // contact at t = 0.5
+  const Candidate later{2.0 * x, -x};            // contact at t = 1
+  const Candidate receding{1.5 * x, x};          // never
+  Random random(31);
+  for (int size = 1; size <= 2 * ContactBatch::capacity + 3; ++size) {
+    for (int first = 0; first < size; ++first) {
+      std::vector<Candidate> cs;
+      for (int k = 0; k < size; ++k) {
+        if (k < first) {
+          cs.push_back(random.below(2) == 0 ? later : receding);
+        } else if (k == first) {
+          cs.push_back(earliest);
+        } else {
+          const auto pick = random.below(3);
+          cs.push_back(pick == 0 ? earliest : pick == 1 ? later : receding);
+        }
+      }
+      INFO("size " << size << ", first earliest at " << first);
+      REQUIRE(batched(cs, 1.0) == std::pair<double, int>{0.5, first});
+    }
+  }
+}
