@@ -74,6 +74,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         "\"e\": %.10g, \"e_wall\": %.10g, \"seed\": %llu, \"neighbors\": \"%s\", \"skin\": %.6g, "
         "\"equilibration_collisions\": %lld, \"collisions_target\": %lld, \"collisions\": %lld, \"wall_collisions\": %lld, \"events\": %lld, "
         "\"sim_time\": %.10g, \"wall_seconds\": %.6g, \"collisions_per_second\": %.6g, "
+        "\"wall_seconds_events\": %.6g, \"collisions_per_second_events\": %.6g, "
         "\"energy_relative_drift\": %.6g, \"max_overlap\": %.6g, "
         "\"temperature\": %.10g, \"temperature_horizontal\": %.10g, "
         "\"temperature_vertical\": %.10g, \"pressure_lateral\": %.10g, "
@@ -91,7 +92,8 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         static_cast<long long>(r.collisions_target),
         static_cast<long long>(r.production_collisions),
         static_cast<long long>(r.counts.wall_collisions), static_cast<long long>(r.counts.events()),
-        r.sim_time, r.wall_seconds, cps, r.energy_drift, r.max_overlap, r.temperature.total,
+        r.sim_time, r.wall_seconds, cps, r.wall_seconds_events, r.collisions_per_second_events(),
+        r.energy_drift, r.max_overlap, r.temperature.total,
         r.temperature.horizontal, r.temperature.vertical, r.pressure_lateral,
         r.pressure_lateral_error, r.pressure_normal, normal_virial(r, scene).c_str(), r.psi8,
         r.psi8_error, r.samples, scene.sample_every, scene.forcing.c_str(),
@@ -105,6 +107,9 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
   std::printf("%lld collisions in %.3f s: %.3f M collisions/s (%lld events in all)\n",
               static_cast<long long>(r.production_collisions), r.wall_seconds, cps / 1e6,
               static_cast<long long>(r.counts.events()));
+  std::printf("the event loop alone: %.3f s, %.3f M collisions/s "
+              "(the rest: samples, frames, checkpoints)\n",
+              r.wall_seconds_events, r.collisions_per_second_events() / 1e6);
   std::printf("T = %.6g (horizontal %.6g, vertical %.6g), energy drift %.3g, max overlap %.3g\n",
               r.temperature.total, r.temperature.horizontal, r.temperature.vertical,
               r.energy_drift, r.max_overlap);

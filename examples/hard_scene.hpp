@@ -139,6 +139,7 @@ struct HardResults {
   EventCounts counts;
   double sim_time = 0;
   double wall_seconds = 0;
+  double wall_seconds_events = 0;  // of wall_seconds, the time in the event loop (no sampling)
   double energy_drift = 0;
   double max_overlap = 0;
   Temperature temperature;
@@ -173,6 +174,11 @@ struct HardResults {
   /// Measured collisions per wall-clock second of this process.
   [[nodiscard]] double collisions_per_second() const {
     return wall_seconds > 0 ? double(process_collisions) / wall_seconds : 0;
+  }
+  /// The same per second of the event loop alone: the engine's rate, without what sampling,
+  /// trajectories and checkpoints cost.
+  [[nodiscard]] double collisions_per_second_events() const {
+    return wall_seconds_events > 0 ? double(process_collisions) / wall_seconds_events : 0;
   }
 };
 
@@ -437,8 +443,11 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     // Frames at exact collision counts: stopping at one and going on changes nothing.
     while (true) {
       if (trajectory && trajectory->due(engine->counts().collisions)) write_frame();
+      const auto events_start = std::chrono::steady_clock::now();
       engine->run_until(sample_time, trajectory ? trajectory->next_frame()
                                                 : std::numeric_limits<std::int64_t>::max());
+      out.wall_seconds_events +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - events_start).count();
       if (!trajectory || !trajectory->due(engine->counts().collisions)) break;
     }
     if (engine->counts().events() == before) break;  // nothing moves any more

@@ -16,7 +16,7 @@ function(run_json result)
     message(FATAL_ERROR "${RUNNER} ${ARGN} --json: exit ${code}\n${out}\n${err}")
   endif()
   # The speed of the machine is no part of the scene.
-  string(REGEX REPLACE "\"(wall_seconds[a-z_]*|[a-z_]*per_second)\": [^,}]*" "\"\\1\": T" out "${out}")
+  string(REGEX REPLACE "\"(wall_seconds[a-z_]*|[a-z_]*per_second[a-z_]*)\": [^,}]*" "\"\\1\": T" out "${out}")
   set(${result} "${out}" PARENT_SCOPE)
 endfunction()
 
