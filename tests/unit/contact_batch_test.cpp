@@ -3,7 +3,9 @@
 // separations, plus the edge cases the rule fixes (touching, overlapping, grazing, at rest).
 //
 // Both compute the root as c / (−b + √D) from the same inputs, so they agree to the last bits
-// up to the compiler's choice of fused multiply–adds: the tolerance is a few ulps of the time.
+// up to the order of the sums and the compiler's choice of fused multiply–adds: a few ulps of
+// the time, plus those of c = |r|² − σ² carried into it (δt ≈ δc / 2|b|, which dominates when
+// the pair is nearly touching and c is a small difference).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -77,9 +79,11 @@ TEST_CASE("the batched earliest contact equals the one-at-a-time rule", "[contac
       continue;
     }
     ++found;
-    REQUIRE(std::abs(t - t_ref) <= 8 * std::numeric_limits<double>::epsilon() * t_ref);
     // Kinematics: at t the pair is at contact and approaching.
     const Candidate& c = cs[std::size_t(who)];
+    const double rounding_of_c = c.r.squaredNorm() / std::abs(c.r.dot(c.v));
+    REQUIRE(std::abs(t - t_ref) <=
+            8 * std::numeric_limits<double>::epsilon() * (t_ref + rounding_of_c));
     const Vec3<double> at = c.r + c.v * t;
     REQUIRE(std::abs(at.norm() - 1.0) < 1e-12);
     REQUIRE(at.dot(c.v) < 0);

@@ -22,8 +22,9 @@ using namespace granlayer;
 namespace {
 
 // The centres within `range` of sphere i's centre in projection, by checking every sphere.
-std::set<std::int32_t> near_by_brute_force(const Slab<>& slab, const std::vector<Vec3<double>>& centres,
-                                           std::size_t i, double range) {
+std::set<std::int32_t> near_by_brute_force(const Slab<>& slab,
+                                           const std::vector<Vec3<double>>& centres, std::size_t i,
+                                           double range) {
   std::set<std::int32_t> near;
   for (std::size_t j = 0; j < centres.size(); ++j) {
     if (j == i) continue;
@@ -80,7 +81,8 @@ TEST_CASE("shell lists hold exactly the spheres within range, built and rebuilt"
   for (int step = 0; step < 2000; ++step) {
     const auto i = std::size_t(random.below(std::uint64_t(n)));
     const double angle = random.uniform(0.0, 2 * std::numbers::pi);
-    Vec3<double> moved = centres[i] + Vec3<double>(skin * std::cos(angle), skin * std::sin(angle), 0);
+    const Vec3<double> moved =
+        centres[i] + Vec3<double>(skin * std::cos(angle), skin * std::sin(angle), 0);
     const Vec3<double> fold = lists.exit(Index(i), 0, moved, [](Index) { return Vec3<double>(); });
     centres[i] = moved + fold;
     REQUIRE(centres[i].x() >= 0);

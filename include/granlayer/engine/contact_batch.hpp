@@ -33,8 +33,8 @@ class ContactBatch {
   // The kernel works on packets of two doubles (one SSE2 or NEON register; a plain double
   // where neither exists): a shell list at ρ = 0.75 holds about 7 candidates, and wider groups
   // would spend more on padding the last one than they save (docs/performance.md). Eigen's
-  // packet functions are used directly, for selects that stay in vector registers: its array
-  // expressions turn `select` into a branch per lane, which mispredicts here.
+  // packet functions are used directly, for selects that stay in vector registers: on arrays
+  // this short, GCC compiles Eigen's `select` to a branch per lane, which mispredicts here.
   using Packet = Eigen::internal::find_best_packet<double, 2>::type;
 
  public:
@@ -61,8 +61,12 @@ class ContactBatch {
   /// among the candidates, setting `who` to that candidate, if any is earlier than `best`;
   /// leaves both alone otherwise. Of equal times the first candidate added wins. Empties the
   /// batch.
-  [[gnu::always_inline]] inline void take_earliest(double contact, double& best, std::int32_t& who) {
+  [[gnu::always_inline]] inline void take_earliest(double contact, double& best,
+                                                   std::int32_t& who) {
     namespace simd = Eigen::internal;
+    const auto dot = [](Packet ax, Packet ay, Packet az, Packet bx, Packet by, Packet bz) {
+      return simd::padd(simd::padd(simd::pmul(ax, bx), simd::pmul(ay, by)), simd::pmul(az, bz));
+    };
     if (size_ == 0) return;
     // The lanes after the last candidate, at rest: they complete the last packet whether or
     // not it needs them, which costs less than the branch that would decide.
@@ -85,10 +89,9 @@ class ContactBatch {
       const Packet rx = simd::ploadu<Packet>(&rx_[u]), ry = simd::ploadu<Packet>(&ry_[u]);
       const Packet rz = simd::ploadu<Packet>(&rz_[u]), vx = simd::ploadu<Packet>(&vx_[u]);
       const Packet vy = simd::ploadu<Packet>(&vy_[u]), vz = simd::ploadu<Packet>(&vz_[u]);
-      const Packet b = simd::padd(simd::padd(simd::pmul(rx, vx), simd::pmul(ry, vy)), simd::pmul(rz, vz));
-      const Packet c = simd::psub(
-          simd::padd(simd::padd(simd::pmul(rx, rx), simd::pmul(ry, ry)), simd::pmul(rz, rz)), contact2);
-      const Packet a = simd::padd(simd::padd(simd::pmul(vx, vx), simd::pmul(vy, vy)), simd::pmul(vz, vz));
+      const Packet b = dot(rx, ry, rz, vx, vy, vz);
+      const Packet c = simd::psub(dot(rx, ry, rz, rx, ry, rz), contact2);
+      const Packet a = dot(vx, vy, vz, vx, vy, vz);
       const Packet discriminant = simd::psub(simd::pmul(b, b), simd::pmul(a, c));
       // Approaching (b < 0) with a real root (D > 0; touching pairs have c ≤ 0, so D ≥ b² > 0).
       // Lanes that miss compute a harmless value that the select throws away.

@@ -267,7 +267,10 @@ class ShellLists {
       }
     }
     if (found > capacity_) overflow();
-    for (int k = 0; k < found; ++k) f(partner_of(near[std::size_t(k)]), shift_of(near[std::size_t(k)]));
+    for (int k = 0; k < found; ++k) {
+      const std::uint64_t word = near[std::size_t(k)];
+      f(partner_of(word), shift_of(word));
+    }
   }
 
   void add_pair(Index i, std::int32_t j, std::uint8_t shift) {
