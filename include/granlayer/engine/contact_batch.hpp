@@ -6,11 +6,11 @@
 /// Half of the candidates of a prediction recede and most of the rest miss, in no pattern a
 /// branch predictor can learn; testing them one by one spends more time on mispredicted
 /// branches than on arithmetic. So the candidates' relative positions and velocities are
-/// gathered into columns first, and one pass computes every contact time with selects instead
-/// of branches, a loop the compiler turns into vector code. The rule is that of
-/// free_flight::pair_collision_time, candidate by candidate: receding or grazing pairs never
-/// collide, a pair touching or overlapping while approaching collides now, and the root is
-/// taken as c / (−b + √D).
+/// gathered into columns first, and one pass over them, two lanes at a time in vector
+/// registers, computes every contact time and keeps the earliest with selects instead of
+/// branches. The rule is that of free_flight::pair_collision_time, candidate by candidate:
+/// receding or grazing pairs never collide, a pair touching or overlapping while approaching
+/// collides now, and the root is taken as c / (−b + √D).
 
 #include <algorithm>
 #include <array>
