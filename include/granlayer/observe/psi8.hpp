@@ -19,7 +19,6 @@
 #include "granlayer/core/types.hpp"
 #include "granlayer/geometry/concepts.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
-#include "granlayer/neighbor/pairs_within.hpp"
 
 namespace granlayer {
 
@@ -51,24 +50,34 @@ class Psi8Meter {
     const Index n = positions.cols();
     sums_.assign(static_cast<std::size_t>(n), {0.0, 0.0});
     counts_.assign(static_cast<std::size_t>(n), 0);
-    grid_.rebuild(positions);
-    for_each_projected_pair_within(
-        grid_, geometry_, positions, cutoff_,
-        [&](Index i, Index j, scalar_type dx, scalar_type dy, scalar_type r2) {
-          if (r2 == scalar_type(0)) return;  // coincident in projection: no angle
-          // e^{8iθ} = (w/|w|)^8 with w = dx + i dy, by three squarings and no trigonometry.
-          // The bond seen from j has θ + π, and e^{8iπ} = 1, so both ends get the same term.
-          std::complex<double> w{double(dx), double(dy)};
-          w *= w;
-          w *= w;
-          w *= w;
-          const double r8 = double(r2) * double(r2) * double(r2) * double(r2);
-          const std::complex<double> term = w / r8;
-          sums_[static_cast<std::size_t>(i)] += term;
-          sums_[static_cast<std::size_t>(j)] += term;
-          ++counts_[static_cast<std::size_t>(i)];
-          ++counts_[static_cast<std::size_t>(j)];
-        });
+    // Folded into the box once, so that a pair's nearest image along x or y is at most one
+    // period away: a compare per axis instead of a division and a floor per candidate pair.
+    wrapped_.resize(3, n);
+    for (Index i = 0; i < n; ++i) wrapped_.col(i) = geometry_.wrap(positions.col(i).eval());
+    grid_.rebuild(wrapped_);
+    const Vec3<scalar_type> period = geometry_.lengths();
+    const scalar_type half_x = period.x() / 2, half_y = period.y() / 2;
+    const scalar_type cutoff2 = cutoff_ * cutoff_;
+    grid_.for_each_candidate_pair([&](Index i, Index j) {
+      scalar_type dx = wrapped_(0, i) - wrapped_(0, j);
+      scalar_type dy = wrapped_(1, i) - wrapped_(1, j);
+      dx -= period.x() * (scalar_type(dx > half_x) - scalar_type(dx < -half_x));
+      dy -= period.y() * (scalar_type(dy > half_y) - scalar_type(dy < -half_y));
+      const scalar_type r2 = dx * dx + dy * dy;
+      if (r2 >= cutoff2 || r2 == scalar_type(0)) return;  // coincident in projection: no angle
+      // e^{8iθ} = (w/|w|)^8 with w = dx + i dy, by three squarings and no trigonometry.
+      // The bond seen from j has θ + π, and e^{8iπ} = 1, so both ends get the same term.
+      std::complex<double> w{double(dx), double(dy)};
+      w *= w;
+      w *= w;
+      w *= w;
+      const double r8 = double(r2) * double(r2) * double(r2) * double(r2);
+      const std::complex<double> term = w / r8;
+      sums_[static_cast<std::size_t>(i)] += term;
+      sums_[static_cast<std::size_t>(j)] += term;
+      ++counts_[static_cast<std::size_t>(i)];
+      ++counts_[static_cast<std::size_t>(j)];
+    });
     std::complex<double> total{0.0, 0.0};
     double magnitude = 0.0;
     for (std::size_t i = 0; i < sums_.size(); ++i) {
@@ -95,6 +104,7 @@ class Psi8Meter {
   G geometry_;
   scalar_type cutoff_;
   CellGrid<scalar_type> grid_;
+  Matrix3X<scalar_type> wrapped_;  // the positions of the last measure, folded into the box
   std::vector<std::complex<double>> sums_;
   std::vector<int> counts_;
 };
