@@ -70,7 +70,7 @@ std::unique_ptr<EventDrivenEngine<Slab<>, Policies>> melted_slab(Index n, double
   constexpr bool inelastic = std::is_same_v<Policies, GlobalKickInelastic>;
   const HardSphereCollision<> rule{inelastic ? 0.9 : 1.0, inelastic ? 0.9 : 1.0};
   auto engine = std::make_unique<EventDrivenEngine<Slab<>, Policies>>(
-      slab, r, v, rule, EventDrivenOptions{.tc_duration = inelastic ? 1e-6 : 0.0, .skin = 0.2},
+      slab, r, v, rule, EventDrivenOptions{.tc_duration = inelastic ? 1e-6 : 0.0},
       paper_forcing<typename Policies::forcing>());
   engine->run_collisions(20 * n);
   return engine;

@@ -143,7 +143,7 @@ if(GRANLAYER_BUILD_TESTS)
   # e outermost, density innermost; the point columns resolved (N from L = 40 and ρ, tc 1e-5
   # for inelastic collisions, collision counts from the per-sphere defaults 20 and 100).
   set_tests_properties(runner.sweep.dry_run PROPERTIES PASS_REGULAR_EXPRESSION
-    "12 points[^\n]*\nslab,1960,40,1.75,0.7,0.9,0.9,global-kick,inelastic,0.1,1,1,list,0.2,1e-05,39200,196000\n.*\nslab,2240,40,1.75,0.8,0.95,0.95,hot-wall,inelastic,0.1,1,1,list,0.2,1e-05,44800,224000\n$")
+    "12 points[^\n]*\nslab,1960,40,1.75,0.7,0.9,0.9,global-kick,inelastic,0.1,1,1,list,0.3,1e-05,39200,196000\n.*\nslab,2240,40,1.75,0.8,0.95,0.95,hot-wall,inelastic,0.1,1,1,list,0.3,1e-05,44800,224000\n$")
   # --points: rows cross the command line's lists (two forcings); a repeated point runs once.
   add_test(NAME runner.sweep.points
     COMMAND granlayer-sweep --points ${PROJECT_SOURCE_DIR}/tests/programs/sweep_points_example.csv

@@ -95,7 +95,7 @@ struct HardScene {
   std::uint64_t seed = 1;
   std::string geometry = "slab";
   std::string neighbors = "list";
-  double skin = 0.2;
+  double skin = 0.3;
   double tc = -1;  // default: 0 if elastic, 1e-5 otherwise
   std::string forcing = "none";
   std::string dissipation = "inelastic";

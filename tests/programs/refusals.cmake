@@ -91,9 +91,9 @@ refusal(hard_n_and_l HARD "--n excludes --l|--l excludes --n" ${hd} --l 20)
 refusal(hard_n_zero HARD "--n: [^\n]*0[^\n]*1[^\n]*100000000" --n 0 --density 0.7 --json)
 refusal(hard_n_fraction HARD "--n: [^\n]*1\\.5" --n 1.5 --density 0.7 --json)
 refusal(hard_box_from_n_too_small HARD
-  "--n 1 with --density 0\\.5: box side 1\\.069[0-9]* is outside \\(4\\.2, inf\\)[^\n]*neighbour lists"
+  "--n 1 with --density 0\\.5: box side 1\\.069[0-9]* is outside \\(4\\.8, inf\\)[^\n]*neighbour lists"
   --n 1 --density 0.5 --json --checkpoint c.ckpt)
-refusal(hard_l_too_small HARD "--l: value 3 is outside \\(4\\.2, inf\\)" --l 3 --density 0.5 --json)
+refusal(hard_l_too_small HARD "--l: value 3 is outside \\(4\\.8, inf\\)" --l 3 --density 0.5 --json)
 refusal(hard_l_too_small_cells HARD "--l: value 2 is outside \\(3, inf\\)[^\n]*cells"
   --l 2 --density 0.5 --neighbors cells --json)
 refusal(hard_l_too_many_spheres HARD "--l 100000 with --density 0\\.5 makes [^\n]*outside --n's range \\[1, 1e8\\]"
@@ -355,7 +355,7 @@ refusal(sweep_shard_text SWEEP "--shard: expected K/M \\(two whole numbers\\), g
   ${w} --density 0.7 --shard half)
 refusal(sweep_jobs_zero SWEEP "--jobs: [^\n]*0[^\n]*1[^\n]*4096" ${w} --density 0.7 --jobs 0)
 refusal(sweep_n_and_l SWEEP "--n excludes --l|--l excludes --n" ${w} --density 0.7 --l 20)
-refusal(sweep_l_too_small SWEEP "--l: value 3 is outside \\(4\\.2, inf\\)"
+refusal(sweep_l_too_small SWEEP "--l: value 3 is outside \\(4\\.8, inf\\)"
   --l 3 --out o.csv --write-scene s.toml --density 0.5)
 refusal(sweep_height_below_one SWEEP "--height: value 0\\.5 is outside \\[1, 10\\]" ${w} --density 0.7 --height 0.5)
 refusal(sweep_equilibrate_nan SWEEP "--equilibrate-per-sphere: value nan is outside \\[0, inf\\)"

@@ -82,7 +82,7 @@ struct EventDrivenOptions {
   /// Events between clock rebases, >= 1.
   std::int64_t rebase_interval = std::int64_t(1) << 22;
   /// Skin of the shell neighbour lists, in diameters (ShellLists only; see ShellListOptions).
-  double skin = 0.2;
+  double skin = 0.3;
   /// What a checkpoint keeps (checkpoint/state_archive.hpp).
   template <class Archive>
   void visit_state(Archive& archive) {
@@ -93,7 +93,7 @@ struct EventDrivenOptions {
 /// The policies of an event-driven scene. Derive and override only what differs:
 /// `struct Measured : HardSpherePolicies { using observer = CollisionalPressure; };`
 /// The defaults are the fastest measured at the paper's densities (docs/performance.md):
-/// shell lists win from ρ ≈ 0.55 on (cell lists in dilute gases), the calendar queue beats the
+/// shell lists win from ρ ≈ 0.4 on (cell lists in dilute gases), the calendar queue beats the
 /// heap.
 struct HardSpherePolicies {
   using neighbors = ShellLists;             ///< ShellLists or CellCrossing

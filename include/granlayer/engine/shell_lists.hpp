@@ -37,7 +37,7 @@ namespace granlayer {
 struct ShellListOptions {
   /// Skin δ in units of the diameter, (0, 1]: how far a sphere may move from its list centre
   /// before its list is rebuilt. Larger: fewer rebuilds, longer lists.
-  double skin = 0.2;
+  double skin = 0.3;
 };
 
 /// Shell neighbour lists with shell-exit events, for the event-driven engine.
@@ -321,7 +321,7 @@ class ShellLists {
   bool planar_ = true;
   std::array<bool, 3> periodic_{};
   Vec3<double> lengths_ = Vec3<double>::Zero();
-  double diameter_ = 1, skin_ = 0.2, range_ = 1.4;
+  double diameter_ = 1, skin_ = 0.3, range_ = 1.6;
   std::array<int, 3> counts_{};
   Vec3<double> cell_length_ = Vec3<double>::Ones();
   int capacity_ = 0;
