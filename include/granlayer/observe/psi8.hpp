@@ -32,6 +32,9 @@ struct Psi8 {
 /// results between calls.
 template <Geometry G>
 class Psi8Meter {
+  // Pairs are folded to their nearest image along x and y by one period at most.
+  static_assert(G::periodic[0] && G::periodic[1], "Psi8Meter needs a geometry periodic in x and y");
+
  public:
   using scalar_type = typename G::scalar_type;
 
