@@ -14,6 +14,15 @@ S nearest_image(S d, S length) {
   return d - length * std::floor(d / length + S(0.5));
 }
 
+/// The periods to add to `d`, the separation of two coordinates both inside [0, length), to
+/// reach its nearest image: −1, 0 or +1. Two comparisons, where nearest_image, which takes any
+/// separation, needs a division and a floor.
+template <class S>
+int nearest_image_shift(S d, S length) {
+  const S half = length / 2;
+  return int(d < -half) - int(d > half);
+}
+
 /// `x` folded into [0, length). `std::fmod` is exact, so no rounding error enters for any
 /// finite `x` (a formula with floor(x / length) overflows for |x| near the largest double).
 /// Adding `length` to a tiny negative remainder can round up to `length` itself; that case

@@ -18,6 +18,7 @@
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/geometry/concepts.hpp"
+#include "granlayer/geometry/periodic_axis.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
 
 #if defined(_OPENMP)
@@ -107,8 +108,7 @@ class VerletList {
         d[axis] = x[3 * i + axis] - x[3 * j + axis];
         int image = 0;
         if (periodic[axis]) {
-          const S half = length[axis] / 2;
-          image = (d[axis] < -half) - (d[axis] > half);
+          image = detail::nearest_image_shift(d[axis], length[axis]);
           d[axis] += S(image) * length[axis];
         }
         code = code * 3 + (image + 1);

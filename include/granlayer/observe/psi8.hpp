@@ -18,6 +18,7 @@
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/geometry/concepts.hpp"
+#include "granlayer/geometry/periodic_axis.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
 
 namespace granlayer {
@@ -59,13 +60,12 @@ class Psi8Meter {
     for (Index i = 0; i < n; ++i) wrapped_.col(i) = geometry_.wrap(positions.col(i).eval());
     grid_.rebuild(wrapped_);
     const Vec3<scalar_type> period = geometry_.lengths();
-    const scalar_type half_x = period.x() / 2, half_y = period.y() / 2;
     const scalar_type cutoff2 = cutoff_ * cutoff_;
     grid_.for_each_candidate_pair([&](Index i, Index j) {
       scalar_type dx = wrapped_(0, i) - wrapped_(0, j);
       scalar_type dy = wrapped_(1, i) - wrapped_(1, j);
-      dx -= period.x() * (scalar_type(dx > half_x) - scalar_type(dx < -half_x));
-      dy -= period.y() * (scalar_type(dy > half_y) - scalar_type(dy < -half_y));
+      dx += scalar_type(detail::nearest_image_shift(dx, period.x())) * period.x();
+      dy += scalar_type(detail::nearest_image_shift(dy, period.y())) * period.y();
       const scalar_type r2 = dx * dx + dy * dy;
       if (r2 >= cutoff2 || r2 == scalar_type(0)) return;  // coincident in projection: no angle
       // e^{8iθ} = (w/|w|)^8 with w = dx + i dy, by three squarings and no trigonometry.
