@@ -41,6 +41,12 @@ if(PROJECT_IS_TOP_LEVEL)
   option(GRANLAYER_BUILD_TESTS "Build the granlayer tests" ON)
   option(GRANLAYER_BUILD_BENCHMARKS "Build the granlayer benchmarks" ON)
   option(GRANLAYER_BUILD_EXAMPLES "Build the granlayer examples" ON)
+  # The runners (examples/runners) bring CLI11, toml++ and MPI; without them the tutorials still
+  # build, and the benchmarks and tests that need runner code are left out.
+  include(CMakeDependentOption)
+  cmake_dependent_option(GRANLAYER_BUILD_RUNNERS
+    "Build the runners granlayer-hard, -soft and -sweep (with the examples)" ON
+    "GRANLAYER_BUILD_EXAMPLES" OFF)
 
   # Warnings for our own targets only; consumers of the INTERFACE target get none of this.
   add_library(granlayer_warnings INTERFACE)
@@ -86,6 +92,10 @@ if(PROJECT_IS_TOP_LEVEL)
   endif()
   if(GRANLAYER_BUILD_EXAMPLES)
     add_subdirectory(examples)
+  endif()
+  # The runners' tests, after the runners: they ask how the runners were built (MPI or not).
+  if(GRANLAYER_BUILD_TESTS AND GRANLAYER_BUILD_RUNNERS)
+    add_subdirectory(tests/programs)
   endif()
 
   # API reference (optional): with Doxygen installed, `cmake --build <dir> --target docs` writes

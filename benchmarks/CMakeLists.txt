@@ -31,7 +31,11 @@ granlayer_benchmark(prediction "FreeFlight|Candidates")
 granlayer_benchmark(event_driven "SizeLadder.*/512/75$")
 granlayer_benchmark(neighbor_update "/2048$")
 granlayer_benchmark(soft_sphere "Step<Paper>/1|Forces|Rebuild|Integrator")
-granlayer_benchmark(runner "service:0/")
+# granlayer-hard's measurement loop: runner code (examples/runners), there only with the runners.
+if(GRANLAYER_BUILD_RUNNERS)
+  granlayer_benchmark(runner "service:0/")
+  target_link_libraries(runner_benchmark PRIVATE granlayer_runner_parts)
+endif()
 granlayer_benchmark(vibrated "PlateContact")
 
 # Whole-program measurements of accuracy against cost (docs/accuracy.md, scripts/accuracy).

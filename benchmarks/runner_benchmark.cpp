@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include "../examples/hard_scene.hpp"
+#include "hard/hard_scene.hpp"
 
 using namespace granlayer;
 using programs::HardScene;

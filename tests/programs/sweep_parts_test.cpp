@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "sweep_fit.hpp"
-#include "sweep_points.hpp"
+#include "sweep/sweep_fit.hpp"
+#include "sweep/sweep_points.hpp"
 
 using namespace granlayer;
 using namespace granlayer::programs;

@@ -7,7 +7,7 @@
 //   granlayer-sweep --points windows.csv --forcing global-kick --out driven.csv
 //   granlayer-sweep --fit-only elastic.csv driven.csv --fit-out windows.csv
 //
-// Every point is an independent run of hard_scene.hpp (granlayer-hard runs one with the same
+// Every point is an independent run of hard/hard_scene.hpp (granlayer-hard runs one with the same
 // flags and the same defaults, except that here the box side defaults to the paper's L = 40σ).
 // Points run in parallel, one per thread (--jobs). A point that fails is reported and the others
 // go on; a sweep that is stopped and started again with the same --out skips the points already
@@ -30,14 +30,14 @@
 #include <thread>
 #include <vector>
 
-#include "cli_checks.hpp"
-#include "hard_scene.hpp"
-#include "scene_file.hpp"
-#include "sweep_file.hpp"
-#include "sweep_fit.hpp"
-#include "sweep_points.hpp"
+#include "common/cli_checks.hpp"
+#include "common/scene_file.hpp"
+#include "hard/hard_scene.hpp"
+#include "sweep/sweep_file.hpp"
+#include "sweep/sweep_fit.hpp"
+#include "sweep/sweep_points.hpp"
 #ifdef GRANLAYER_SWEEP_MPI
-#include "sweep_mpi.hpp"
+#include "sweep/sweep_mpi.hpp"
 #endif
 
 using namespace granlayer;

@@ -13,9 +13,9 @@
 #include <granlayer/core/error.hpp>
 #include <granlayer/io/trajectory.hpp>
 
-#include "cli_checks.hpp"
-#include "run_control.hpp"
-#include "table_file.hpp"
+#include "common/cli_checks.hpp"
+#include "common/run_control.hpp"
+#include "common/table_file.hpp"
 
 namespace granlayer::programs {
 

@@ -83,15 +83,15 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/xy_bins.hpp>
 
-#include "cli_checks.hpp"
-#include "interrupts.hpp"
-#include "run_checkpoint.hpp"
-#include "run_control.hpp"
-#include "run_control_options.hpp"
-#include "trajectory_output.hpp"
-#include "scene_file.hpp"
-#include "start_checks.hpp"
-#include "table_file.hpp"
+#include "common/cli_checks.hpp"
+#include "common/interrupts.hpp"
+#include "common/run_checkpoint.hpp"
+#include "common/run_control.hpp"
+#include "common/run_control_options.hpp"
+#include "common/trajectory_output.hpp"
+#include "common/scene_file.hpp"
+#include "common/start_checks.hpp"
+#include "common/table_file.hpp"
 
 using namespace granlayer;
 using programs::above_zero_up_to;

@@ -15,7 +15,7 @@
 
 #include <granlayer/analysis/three_segment_fit.hpp>
 
-#include "sweep_file.hpp"
+#include "sweep/sweep_file.hpp"
 
 namespace granlayer::programs {
 

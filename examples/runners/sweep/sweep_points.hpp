@@ -1,7 +1,7 @@
 #pragma once
 // The points of a sweep and their rows in its CSV file.
 //
-// A point is a resolved HardScene (resolve() in hard_scene.hpp). Its row starts with the
+// A point is a resolved HardScene (resolve() in hard/hard_scene.hpp). Its row starts with the
 // parameters that define it, always printed the same way, so that a restarted sweep recognises
 // the points it has already done by those columns alone; the measurements follow.
 #include <cmath>
@@ -13,8 +13,8 @@
 
 #include <granlayer/core/error.hpp>
 
-#include "hard_scene.hpp"
-#include "table_file.hpp"
+#include "hard/hard_scene.hpp"
+#include "common/table_file.hpp"
 
 namespace granlayer::programs {
 

@@ -16,7 +16,7 @@
 
 #include <granlayer/core/error.hpp>
 
-#include "sweep_points.hpp"
+#include "sweep/sweep_points.hpp"
 
 namespace granlayer::programs {
 

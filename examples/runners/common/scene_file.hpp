@@ -30,7 +30,7 @@
 
 #include <granlayer/core/version.hpp>
 
-#include "table_file.hpp"
+#include "common/table_file.hpp"
 
 namespace granlayer::programs {
 

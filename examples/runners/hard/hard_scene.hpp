@@ -59,10 +59,10 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/velocity_distribution.hpp>
 
-#include "run_checkpoint.hpp"
-#include "run_control.hpp"
-#include "start_checks.hpp"
-#include "trajectory_output.hpp"
+#include "common/run_checkpoint.hpp"
+#include "common/run_control.hpp"
+#include "common/start_checks.hpp"
+#include "common/trajectory_output.hpp"
 
 namespace granlayer::programs {
 

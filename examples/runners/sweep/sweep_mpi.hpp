@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "sweep_file.hpp"
+#include "sweep/sweep_file.hpp"
 
 namespace granlayer::programs {
 

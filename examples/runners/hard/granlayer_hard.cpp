@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "cli_checks.hpp"
-#include "hard_scene.hpp"
-#include "interrupts.hpp"
-#include "run_control.hpp"
-#include "run_control_options.hpp"
-#include "scene_file.hpp"
-#include "table_file.hpp"
+#include "common/cli_checks.hpp"
+#include "common/interrupts.hpp"
+#include "common/run_control.hpp"
+#include "common/run_control_options.hpp"
+#include "common/scene_file.hpp"
+#include "common/table_file.hpp"
+#include "hard/hard_scene.hpp"
 
 using namespace granlayer;
 using programs::HardResults;

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <string>
 
-#include "checkpoint_schedule.hpp"
-#include "interrupts.hpp"
-#include "progress.hpp"
+#include "common/checkpoint_schedule.hpp"
+#include "common/interrupts.hpp"
+#include "common/progress.hpp"
 
 namespace granlayer::programs {
 
