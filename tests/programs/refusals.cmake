@@ -151,7 +151,7 @@ refusal(hard_frequency_zero HARD "--frequency: value 0 is outside \\(0, 1000000\
 refusal(hard_gamma_accel_negative HARD "--gamma-accel: value -1 is outside \\[0, 1000\\]"
   ${hv} --gamma-accel -1)
 refusal(hard_gravity_zero HARD "--gravity: value 0 is outside \\(0, 1000000\\]" ${hv} --gravity 0)
-refusal(hard_diameter_nan HARD "--diameter: value nan is outside \\(0, 1000\\]" ${hv} --diameter nan)
+refusal(hard_diameter_nan HARD "--diameter: value nan is outside \\(0, 1\\]" ${hv} --diameter nan)
 refusal(hard_settle_negative HARD "--settle: value -1 is outside \\[0, 1000000000\\]" ${hv} --settle -1)
 refusal(hard_time_inf HARD "--time: value inf is outside \\(0, 1000000000\\]" ${hv} --time inf)
 refusal(hard_settle_and_equilibrate HARD "give --settle \\(seconds\\) or --equilibrate \\(collisions\\), not both"

@@ -23,6 +23,7 @@
 #include "common/run_control.hpp"
 #include "common/run_control_options.hpp"
 #include "common/scene_file.hpp"
+#include "common/shared_flags.hpp"
 #include "common/table_file.hpp"
 #include "hard/hard_scene.hpp"
 
@@ -166,9 +167,7 @@ int main(int argc, char** argv) {
                  "sphere-sphere collisions measured (2e6 and the like are fine); default 100 N")
       ->transform(programs::whole_number())
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--seed", scene.seed, "random seed, a whole number in [0, 2^64)")
-      ->capture_default_str()
-      ->check(programs::within(0, 18446744073709551615.0));
+  programs::add_seed_option(app, scene.seed);
   app.add_option("--geometry", scene.geometry, "slab or periodic")->capture_default_str()
       ->check(CLI::IsMember({"slab", "periodic"}));
   app.add_option("--neighbors", scene.neighbors,
@@ -205,19 +204,13 @@ int main(int argc, char** argv) {
                  "in (0, 1e6]")
       ->capture_default_str()
       ->check(above_zero_up_to(1e6));
-  app.add_option("--frequency", scene.frequency,
-                 "vibrated: plate frequency nu (Hz), (0, 1e6]; default 60")
-      ->check(above_zero_up_to(1e6));
-  app.add_option("--gamma-accel", scene.gamma_accel,
-                 "vibrated: peak plate acceleration over g, Gamma = A (2 pi nu)^2 / g, [0, 1e3]; "
-                 "default 3")
-      ->check(programs::within(0.0, 1e3));
+  // The plates' flags, shared with granlayer-soft; here only with --forcing vibrated.
+  const std::string vibrated_only = "vibrated: ";
+  programs::add_frequency_option(app, scene.frequency, vibrated_only);
+  programs::add_gamma_accel_option(app, scene.gamma_accel, vibrated_only);
   app.add_option("--gravity", scene.gravity, "vibrated: g (m/s^2), (0, 1e6]; default 9.80")
       ->check(above_zero_up_to(1e6));
-  app.add_option("--diameter", scene.diameter,
-                 "vibrated: sphere diameter sigma (m), converts g and A; (0, 1e3]; default "
-                 "1.19063e-3")
-      ->check(above_zero_up_to(1e3));
+  programs::add_diameter_option(app, scene.diameter, vibrated_only);
   app.add_option("--settle", scene.settle,
                  "vibrated: simulated seconds before measuring (instead of --equilibrate), "
                  "[0, 1e9]")
@@ -228,10 +221,8 @@ int main(int argc, char** argv) {
   app.add_option("--bin", scene.bin, "vibrated: bin size of the --fields maps, in sigma, (0, L]; "
                  "default 0.25")
       ->check(above_zero_up_to(1e9));
-  app.add_option("--fields", fields,
-                 "vibrated: write the x-y maps to this CSV file, as granlayer-soft's --fields (x, y "
-                 "in m; number density 1/m^2; horizontal temperature m^2/s^2; psi8; power in W/m^2)");
-  app.add_flag("--json", json, "print one JSON object");
+  programs::add_fields_option(app, fields, vibrated_only);
+  programs::add_json_flag(app, json);
   app.add_option("--snapshot", snapshot,
                  "write the sphere centres at the end of the run to this CSV file (x, y, z in sigma)");
   std::string scene_out;

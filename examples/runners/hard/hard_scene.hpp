@@ -59,6 +59,7 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/velocity_distribution.hpp>
 
+#include "common/paper_layer.hpp"
 #include "common/run_checkpoint.hpp"
 #include "common/run_control.hpp"
 #include "common/start_checks.hpp"
@@ -72,11 +73,7 @@ inline const std::vector<std::string> forcing_names = {"none", "global-kick", "l
 inline const std::vector<std::string> dissipation_names = {"inelastic", "global-sink"};
 /// The kick's standard deviation when none is given (units: see the file comment).
 inline constexpr double default_kick = 0.1;
-/// Vibrated scenes: the defaults of granlayer-soft (the reference paper's layer).
-inline constexpr double default_frequency = 60;       // Hz
-inline constexpr double default_gamma_accel = 3;      // Γ
-inline constexpr double default_gravity = 9.80;       // m/s²
-inline constexpr double default_diameter = 1.19063e-3;  // m
+/// Vibrated scenes: the plates' defaults are granlayer-soft's (common/paper_layer.hpp).
 inline constexpr double vibrated_start_temperature = 1e-4;  // T/m, m²/s²
 inline constexpr double steel_density = 7800;         // kg/m³: powers in W, as granlayer-soft
 inline constexpr int samples_per_period = 10;

@@ -90,6 +90,7 @@
 #include "common/run_control_options.hpp"
 #include "common/trajectory_output.hpp"
 #include "common/scene_file.hpp"
+#include "common/shared_flags.hpp"
 #include "common/start_checks.hpp"
 #include "common/table_file.hpp"
 
@@ -131,11 +132,12 @@ struct Scene {
   long n = 2000;
   double l = 44;                   // box side (σ)
   double gap = 1.75;               // plate gap H (σ)
-  double diameter = 1.19063e-3;    // σ (m)
-  double frequency = 60;           // ν (Hz)
-  double gamma_accel = 3.0;        // Γ = A (2πν)² / g
-  std::optional<double> amplitude; // A (m); excludes --gamma-accel
-  double gravity = 9.80;           // g (m/s²); 0: no gravity at all
+  // The paper's plates (common/paper_layer.hpp), as granlayer-hard's with --forcing vibrated.
+  double diameter = programs::default_diameter;        // σ (m)
+  double frequency = programs::default_frequency;      // ν (Hz)
+  double gamma_accel = programs::default_gamma_accel;  // Γ = A (2πν)² / g
+  std::optional<double> amplitude;  // A (m); excludes --gamma-accel
+  double gravity = programs::default_gravity;  // g (m/s²); 0: no gravity at all
   std::string forcing = "vibrated";  // or "global-kick", "local-kick" (still plates)
   std::optional<double> kick;        // m/s; default default_kick (kick forcings only)
   std::optional<double> kick_rate;   // pair kicks per second per sphere; default default_kick_rate
@@ -822,15 +824,9 @@ int main(int argc, char** argv) {
       ->check(within(3, 1e4));
   app.add_option("--gap", scene.gap, "plate gap H in sigma")->capture_default_str()
       ->check(within(1, 10));
-  app.add_option("--diameter", scene.diameter, "sphere diameter sigma (m)")->capture_default_str()
-      ->check(above_zero_up_to(1));
-  app.add_option("--frequency", scene.frequency, "plate frequency nu (Hz)")->capture_default_str()
-      ->check(above_zero_up_to(1e6));
-  auto* gamma_option =
-      app.add_option("--gamma-accel", scene.gamma_accel,
-                     "peak plate acceleration in units of g, Gamma = A (2 pi nu)^2 / g")
-          ->capture_default_str()
-          ->check(within(0, 1e3));
+  programs::add_diameter_option(app, scene.diameter);
+  programs::add_frequency_option(app, scene.frequency);
+  auto* gamma_option = programs::add_gamma_accel_option(app, scene.gamma_accel);
   auto* amplitude_option =
       app.add_option("--amplitude", scene.amplitude, "plate amplitude A (m), instead of Gamma; "
                                                      "0: still plates")
@@ -900,9 +896,7 @@ int main(int argc, char** argv) {
                  "to split --time evenly")
       ->capture_default_str()
       ->check(above_zero_up_to(1e6));
-  app.add_option("--seed", scene.seed, "random seed, a whole number in [0, 2^64)")
-      ->capture_default_str()
-      ->check(within(0, 18446744073709551615.0));
+  programs::add_seed_option(app, scene.seed);
   app.add_option("--threads", scene.threads, "threads for the force loop (OpenMP builds)")
       ->capture_default_str()
       ->check(within(1, 1024));
@@ -918,13 +912,11 @@ int main(int argc, char** argv) {
   app.add_option("--bin", scene.bin, "bin size of the --fields maps, in sigma, at most L")
       ->capture_default_str()
       ->check(above_zero_up_to(1e4));
-  app.add_option("--fields", scene.fields,
-                 "CSV of the binned maps: x, y (m), number_density (1/m^2), "
-                 "temperature_horizontal (m^2/s^2), psi8, power_in (W/m^2, both plates)");
+  programs::add_fields_option(app, scene.fields);
   app.add_option("--positions", scene.positions,
                  "CSV of the sphere centres x, y, z (m) at the snapshot nearest the middle of the "
                  "averaging window, and its time (s)");
-  app.add_flag("--json", scene.json, "print one JSON object");
+  programs::add_json_flag(app, scene.json);
   std::string scene_out;
   programs::accept_scene_file(app, scene_out, {"--json", "--fields", "--positions", "--checkpoint",
                                               "--checkpoint-every", "--resume", "--quiet", "--progress",
