@@ -335,3 +335,11 @@ add_test(NAME runner.refusals
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/refusals
     -P ${CMAKE_CURRENT_SOURCE_DIR}/refusals.cmake)
 set_tests_properties(runner.refusals PROPERTIES LABELS runner)
+
+# docs/parameters.md holds each runner's flags: every flag of a --help has its row, and every row
+# names a flag of that --help.
+add_test(NAME runner.parameters_doc
+  COMMAND ${CMAKE_COMMAND} -DHARD=$<TARGET_FILE:granlayer-hard> -DSOFT=$<TARGET_FILE:granlayer-soft>
+    -DSWEEP=$<TARGET_FILE:granlayer-sweep> -DDOCS=${PROJECT_SOURCE_DIR}/docs/parameters.md
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/parameters_doc.cmake)
+set_tests_properties(runner.parameters_doc PROPERTIES LABELS runner)
