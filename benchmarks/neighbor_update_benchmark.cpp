@@ -5,7 +5,7 @@
 // cell). Spheres are visited in a fixed random order, each moved a skin length (for lists) or
 // one cell (for cells) and back on its next visit, so the state stays the melted one. Items
 // are updates. In a run at ρ = 0.75 there are about 0.2 rebuilds per collision with the
-// default skin, and 1.9 cell crossings with cells (docs/performance.md).
+// default skin, and 1.9 cell crossings with cells (docs/notes/performance-log.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
