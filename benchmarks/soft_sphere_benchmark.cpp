@@ -37,7 +37,7 @@ struct NoSpin : Paper {
 };
 struct NoRotation : Paper {
   using store = SoftSphereStore<>;
-  using contacts = SmoothSpringDashpot<>;
+  using collision = SmoothSpringDashpot<>;
 };
 struct NoGravityScene : Paper {
   using body_force = NoGravity;
@@ -77,7 +77,7 @@ const RoughSphereStore<>& settled_state() {
 template <class Policies>
 auto make_engine(TimeStepOptions<> options = {}) {
   using Store = typename Policies::store;
-  using Contact = typename Policies::contacts;
+  using Contact = typename Policies::collision;
   const RoughSphereStore<>& settled = settled_state();
   Store store(spheres);
   store.positions() = settled.positions();

@@ -41,7 +41,7 @@ struct HardLayer : HardSpherePolicies {
 struct RoughLayer : SoftSpherePolicies<> {};
 struct SmoothLayer : SoftSpherePolicies<> {
   using store = SoftSphereStore<>;
-  using contacts = SmoothSpringDashpot<>;
+  using collision = SmoothSpringDashpot<>;
 };
 
 // The same start for every engine: the lattice of the runners, T/m = 1e-4 m²/s².
@@ -76,8 +76,8 @@ TimeSteppedEngine<Policies> soft_layer() {
   typename Policies::store store(spheres);
   store.positions() = start().positions * sigma;
   store.velocities() = start().velocities * sigma;
-  typename Policies::contacts contacts;
-  if constexpr (std::is_same_v<typename Policies::contacts, SpringDashpot<>>) {
+  typename Policies::collision contacts;
+  if constexpr (std::is_same_v<typename Policies::collision, SpringDashpot<>>) {
     contacts = SpringDashpot<>::paper();
   } else {
     contacts = SmoothSpringDashpot<>::paper();

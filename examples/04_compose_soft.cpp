@@ -23,7 +23,7 @@ struct Probed : SoftSpherePolicies<> {
   using probe = PlateWorkTotals<>;  // NoEnergyProbe (free), PlateWorkTotals or PlateWorkMap
   // The other roles, at their defaults:
   //   using store = RoughSphereStore<>;     // or SoftSphereStore<> (no spin)
-  //   using contacts = SpringDashpot<>;     // or SmoothSpringDashpot<> (no shear, no torque)
+  //   using collision = SpringDashpot<>;    // or SmoothSpringDashpot<> (no shear, no torque)
   //   using plates = VibratedPlates<>;      // or StillPlates<>
   //   using body_force = Gravity<>;         // or NoGravity
 };

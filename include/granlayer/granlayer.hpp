@@ -34,7 +34,9 @@
 #include "granlayer/neighbor/verlet_list.hpp"
 
 #include "granlayer/collision/concepts.hpp"
+#include "granlayer/collision/contact_kernels.hpp"
 #include "granlayer/collision/hard_sphere.hpp"
+#include "granlayer/collision/impact.hpp"
 #include "granlayer/collision/restitution.hpp"
 #include "granlayer/collision/spring_dashpot.hpp"
 

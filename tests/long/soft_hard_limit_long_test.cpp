@@ -31,7 +31,7 @@ VibratedPlates<> plates() { return VibratedPlates<>::from_acceleration(gamma_acc
 
 struct Smooth : SoftSpherePolicies<> {
   using store = SoftSphereStore<>;
-  using contacts = SmoothSpringDashpot<>;
+  using collision = SmoothSpringDashpot<>;
   using probe = PlateWorkTotals<>;
 };
 struct Hard : HardSpherePolicies {

@@ -595,7 +595,7 @@ SoftDraw draw_soft(std::uint64_t seed, Index scene) {
 template <class Store, class Contact, class PlatesT, class BodyForce, class ProbeT>
 struct SoftFuzzPolicies {
   using store = Store;
-  using contacts = Contact;
+  using collision = Contact;
   using plates = PlatesT;
   using body_force = BodyForce;
   using probe = ProbeT;
@@ -706,7 +706,7 @@ void run_soft(const SoftDraw& d, const Slab<>& slab, const typename Policies::st
       return Probe{};
     }
   }();
-  Engine engine(store, slab, make_contacts<typename Policies::contacts>(d),
+  Engine engine(store, slab, make_contacts<typename Policies::collision>(d),
                 {.steps_per_contact = d.steps_per_contact,
                  .skin = d.skin,
                  .near_margin = d.near_margin,

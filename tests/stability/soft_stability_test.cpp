@@ -58,7 +58,7 @@ struct ChosenStep : SmoothSpringDashpot<> {
 template <class Contact>
 struct Resting : SoftSpherePolicies<> {
   using store = SoftSphereStore<>;
-  using contacts = Contact;
+  using collision = Contact;
   using plates = StillPlates<>;
 };
 // Rough spinning spheres on a still plate under gravity (the paper's contacts).

@@ -3,8 +3,11 @@
 // them names in the test report.
 #include <catch2/catch.hpp>
 
+#include <type_traits>
+
 #include "granlayer/collision/concepts.hpp"
 #include "granlayer/collision/hard_sphere.hpp"
+#include "granlayer/collision/spring_dashpot.hpp"
 #include "granlayer/dissipation/concepts.hpp"
 #include "granlayer/engine/cell_crossing.hpp"
 #include "granlayer/engine/event_queue.hpp"
@@ -55,19 +58,60 @@ struct PairsOnly {
   void for_each_candidate_pair(F&&) const {}
 };
 
-// A linear spring-dashpot law, enough to exercise the contact-force concept.
+// A linear spring without damping, enough to exercise the contact-force concept.
+struct MockPairKernel {
+  template <bool Rotates, bool Dissipation>
+  void apply(const double* d, double, const double*, const double*,
+             ContactResult<double>& out) const {
+    for (int c = 0; c < 3; ++c) out.force[c] = d[c];
+  }
+};
+struct MockPlateKernel {
+  template <bool Rotates, bool Dissipation>
+  void apply(double up, double overlap, const double*, const double*, double,
+             ContactResult<double>& out) const {
+    out.force[2] = up * overlap;
+  }
+};
 struct MockSpring {
   using scalar_type = double;
-  ContactForce<double> pair_force(double overlap, const Vec3<double>& n, const Vec3<double>&) const {
-    return {overlap * n, Vec3<double>::Zero()};
-  }
-  ContactForce<double> wall_force(double overlap, const Vec3<double>& n, const Vec3<double>& v) const {
-    return pair_force(overlap, n, v);
-  }
+  static constexpr bool has_shear = false;
   double contact_time() const { return 1; }
+  StepLimit<double> step_limit(bool) const { return {1, "none"}; }
+  MockPairKernel pair_kernel(double) const { return {}; }
+  MockPlateKernel plate_kernel(double) const { return {}; }
+  double pair_energy(double overlap) const { return overlap * overlap / 2; }
+  double plate_energy(double overlap) const { return overlap * overlap / 2; }
+  void validate() const {}
 };
 struct SpringWithoutTime : MockSpring {
   double contact_time() = delete;
+};
+// A kernel that cannot be asked for dissipation: not a contact law.
+struct SpringWithoutKernel : MockSpring {
+  int pair_kernel(double) const { return 0; }
+};
+
+// A hard rule that keeps a count per sphere.
+struct CountingRule {
+  using scalar_type = double;
+  struct sphere_state {
+    int collisions = 0;
+  };
+  PairChange<double> pair(const PairImpact<double, sphere_state>& impact) const {
+    ++impact.first_state.collisions;
+    return {-impact.velocity, impact.velocity, 0};
+  }
+  PlateChange<double> plate(const PlateImpact<double, sphere_state>& impact) const {
+    return {-2 * impact.velocity, 0};
+  }
+  void validate() const {}
+};
+// A rule with no plate: not an ImpulsiveCollision.
+struct PairOnlyRule {
+  using scalar_type = double;
+  PairChange<double> pair(const PairImpact<double>&) const { return {}; }
+  void validate() const {}
 };
 
 // What an engine hands its policies.
@@ -135,6 +179,13 @@ TEST_CASE("collision model concepts", "[static][concepts]") {
   STATIC_REQUIRE(CollisionModel<MockSpring>);
   STATIC_REQUIRE(CollisionModel<HardSphereCollision<double>>);
   STATIC_REQUIRE_FALSE(ContactForceModel<SpringWithoutTime>);
+  STATIC_REQUIRE_FALSE(ContactForceModel<SpringWithoutKernel>);
+  STATIC_REQUIRE(ContactForceModel<SpringDashpot<double>>);
+  STATIC_REQUIRE(ContactForceModel<SmoothSpringDashpot<float>>);
+  STATIC_REQUIRE(ImpulsiveCollision<CountingRule>);
+  STATIC_REQUIRE(std::is_same_v<sphere_state_t<CountingRule>, CountingRule::sphere_state>);
+  STATIC_REQUIRE(std::is_same_v<sphere_state_t<HardSphereCollision<>>, NoSphereState>);
+  STATIC_REQUIRE_FALSE(ImpulsiveCollision<PairOnlyRule>);
   STATIC_REQUIRE_FALSE(CollisionModel<int>);
 }
 

@@ -42,3 +42,35 @@ TEST_CASE("an event-driven scene without gravity or moving plates stores nothing
                  sizeof(Plain) + sizeof(VibratedPlates<double>) + sizeof(double) + sizeof(Accounts) + 8);
   STATIC_REQUIRE(sizeof(WithBoth) > sizeof(WithPlates));
 }
+
+namespace {
+// A rule with a per-sphere state: the engine keeps one vector of it, and only then.
+struct Tagging : HardSphereCollision<double> {
+  struct sphere_state {
+    int tag = 0;
+    template <class Archive>
+    void visit_state(Archive& archive) {
+      archive(tag);
+    }
+  };
+  template <class State>
+  PairChange<double> pair(const PairImpact<double, State>& impact) const {
+    return HardSphereCollision<double>::pair(impact);
+  }
+  template <class State>
+  PlateChange<double> plate(const PlateImpact<double, State>& impact) const {
+    return HardSphereCollision<double>::plate(impact);
+  }
+};
+struct Tagged : HardSpherePolicies {
+  using collision = Tagging;
+};
+}  // namespace
+
+TEST_CASE("a collision rule without per-sphere state costs the engine no storage",
+          "[static][sizeof]") {
+  STATIC_REQUIRE_FALSE(Plain::keeps_sphere_states);
+  STATIC_REQUIRE(EventDrivenEngine<Slab<>, Tagged>::keeps_sphere_states);
+  STATIC_REQUIRE(sizeof(EventDrivenEngine<Slab<>, Tagged>) ==
+                 sizeof(Plain) + sizeof(std::vector<Tagging::sphere_state>));
+}

@@ -101,7 +101,7 @@ TEST_CASE("only a scene that drives or rescales stores energy accounts or a velo
 namespace {
 struct StillSmooth : SoftSpherePolicies<> {
   using store = SoftSphereStore<>;
-  using contacts = SmoothSpringDashpot<>;
+  using collision = SmoothSpringDashpot<>;
   using plates = StillPlates<>;
   using body_force = NoGravity;
 };

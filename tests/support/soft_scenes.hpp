@@ -12,7 +12,7 @@ struct Free : SoftSpherePolicies<> {
 /// Smooth spheres without spin, same surroundings.
 struct SmoothFree : Free {
   using store = SoftSphereStore<>;
-  using contacts = SmoothSpringDashpot<>;
+  using collision = SmoothSpringDashpot<>;
 };
 
 }  // namespace granlayer::testing

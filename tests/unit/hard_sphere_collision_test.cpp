@@ -16,6 +16,22 @@ namespace {
 double kinetic(const Vec3<double>& a, const Vec3<double>& b) {
   return 0.5 * (a.squaredNorm() + b.squaredNorm());
 }
+
+NoSphereState none;
+
+PairChange<double> collide(const HardSphereCollision<>& rule, const Vec3<double>& n,
+                           const Vec3<double>& v_ij, bool elastic = false) {
+  return rule.pair(PairImpact<double>{.normal = n, .velocity = v_ij, .velocity_scale = 1,
+                                      .first = 0, .second = 1, .elastic = elastic,
+                                      .first_state = none, .second_state = none});
+}
+
+PlateChange<double> bounce(const HardSphereCollision<>& rule, const Vec3<double>& n,
+                           const Vec3<double>& v, bool elastic = false) {
+  return rule.plate(PlateImpact<double>{.normal = n, .velocity = v, .velocity_scale = 1,
+                                        .sphere = 0, .plate = 0, .elastic = elastic,
+                                        .state = none});
+}
 }  // namespace
 
 TEST_CASE("head-on collision reverses the normal velocity times e", "[collision]") {
@@ -24,9 +40,9 @@ TEST_CASE("head-on collision reverses the normal velocity times e", "[collision]
     const Vec3<double> n(1, 0, 0);  // from j to i
     Vec3<double> vi(-1, 0, 0);
     Vec3<double> vj(1, 0, 0);
-    const Vec3<double> dv = rule.pair_velocity_change(n, vi - vj);
-    vi += dv;
-    vj -= dv;
+    const PairChange<double> change = collide(rule, n, vi - vj);
+    vi += change.first;
+    vj += change.second;
     CHECK_THAT((vi - vj).dot(n), WithinRel(e * 2.0, 1e-15));
     CHECK_THAT((vi + vj).norm(), WithinAbs(0.0, 1e-15));
   }
@@ -47,14 +63,19 @@ TEST_CASE("oblique collisions keep the tangential part and conserve momentum", "
     const double energy_before = kinetic(vi, vj);
     const Vec3<double> momentum_before = vi + vj;
 
-    const Vec3<double> dv = rule.pair_velocity_change(n, before);
-    vi += dv;
-    vj -= dv;
+    const PairChange<double> change = collide(rule, n, before);
+    vi += change.first;
+    vj += change.second;
     const Vec3<double> after = vi - vj;
     CHECK_THAT(after.dot(n), WithinAbs(-e * vn, 1e-13));
     CHECK_THAT((after - after.dot(n) * n - (before - vn * n)).norm(), WithinAbs(0.0, 1e-13));
     CHECK_THAT((vi + vj - momentum_before).norm(), WithinAbs(0.0, 1e-13));
     CHECK_THAT(energy_before - kinetic(vi, vj), WithinAbs(0.25 * (1 - e * e) * vn * vn, 1e-12));
+    CHECK_THAT(change.lost, WithinAbs(0.25 * (1 - e * e) * vn * vn, 1e-12));
+    // Marked elastic, the same impact loses nothing and reverses the normal part whole.
+    const PairChange<double> elastic = collide(rule, n, before, true);
+    CHECK_THAT((before + elastic.first - elastic.second).dot(n), WithinAbs(-vn, 1e-13));
+    CHECK_THAT(elastic.lost, WithinAbs(0.0, 1e-13));
   }
 }
 
@@ -62,10 +83,14 @@ TEST_CASE("a sphere hitting a plate reverses its normal velocity times e_wall", 
   const HardSphereCollision<> rule{.restitution = 1.0, .wall_restitution = 0.7};
   const Vec3<double> up(0, 0, 1);  // bottom plate's normal, into the box
   const Vec3<double> v(0.3, -0.2, -2.0);
-  const Vec3<double> after = v + rule.wall_velocity_change(up, v);
+  const PlateChange<double> change = bounce(rule, up, v);
+  const Vec3<double> after = v + change.velocity;
   CHECK_THAT(after.z(), WithinRel(1.4, 1e-15));
   CHECK(after.x() == 0.3);
   CHECK(after.y() == -0.2);
+  CHECK_THAT(change.lost, WithinRel(0.5 * (2.0 * 2.0 - 1.4 * 1.4), 1e-14));
+  const Vec3<double> elastic = v + bounce(rule, up, v, true).velocity;
+  CHECK(elastic.z() == 2.0);
 }
 
 TEST_CASE("restitution outside 0 < e <= 1 is refused", "[collision][errors]") {

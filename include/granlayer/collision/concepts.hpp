@@ -1,58 +1,91 @@
 #pragma once
 /// \file
-/// What a collision model must provide. Two shapes, one per engine:
+/// What a collision model must provide: the `collision` policy of either engine. Two shapes,
+/// one per engine.
 ///
 /// **ImpulsiveCollision** (event-driven hard spheres): a collision changes velocities at one
-/// instant.
-/// | expression                              | result    | meaning                            |
-/// |-----------------------------------------|-----------|------------------------------------|
-/// | `C::scalar_type`                        | S         | float or double                    |
-/// | `c.pair_velocity_change(n, v_ij)`       | `Vec3<S>` | Δv_i for unit normal n = r̂_ij and  |
-/// |                                         |           | relative velocity v_ij = v_i − v_j;|
-/// |                                         |           | Δv_j = −Δv_i (equal masses)        |
-/// | `c.wall_velocity_change(n, v)`          | `Vec3<S>` | Δv of a sphere hitting a plate     |
-/// |                                         |           | whose normal n points into the box |
+/// instant. The engine decides *when* (predictions, the queue) and *whether the impact is
+/// elastic* (the TC model, a sink); the rule decides *what* changes.
+/// | expression               | result           | meaning                                    |
+/// |--------------------------|------------------|--------------------------------------------|
+/// | `R::scalar_type`         | S                | double for the event-driven engine         |
+/// | `R::sphere_state`        | type (optional)  | state the engine keeps per sphere for the  |
+/// |                          |                  | rule (spin, mass, species); none if absent |
+/// | `r.pair(PairImpact)`     | `PairChange<S>`  | Δv of both spheres and the energy lost     |
+/// | `r.plate(PlateImpact)`   | `PlateChange<S>` | Δv of a sphere at a plate, in the plate's  |
+/// |                          |                  | frame, and the energy lost there           |
+/// | `r.validate()`           | —                | throws ParameterError naming a bad value   |
+/// The impacts (collision/impact.hpp) carry the normal, the relative velocity, the spheres'
+/// indices, the engine's elastic decision and the spheres' rule states, which `pair` and
+/// `plate` may change (they are called once per impact). Semantics: a pair's changes conserve
+/// momentum, `lost` is the kinetic energy the impact took out (>= 0 up to rounding), and an
+/// impact marked elastic loses none.
 ///
-/// **ContactForceModel** (time-stepped soft spheres): a force per unit mass while overlapping.
-/// | expression                                   | result            | meaning               |
-/// |----------------------------------------------|-------------------|-----------------------|
-/// | `c.pair_force(overlap, n, v_contact)`        | `ContactForce<S>` | on sphere i, per mass |
-/// | `c.wall_force(overlap, n, v_contact)`        | `ContactForce<S>` | plate on sphere       |
-/// | `c.contact_time()`                           | `S`               | duration of a binary  |
-/// |                                              |                   | collision (sets dt)   |
-///
-/// Semantics shared by both: the normal n points from j to i (from the plate into the box), the
-/// change conserves momentum for a pair, and never adds energy to a pair.
+/// **ContactForceModel** (time-stepped soft spheres): forces per unit mass while spheres
+/// overlap, through two kernels prepared once per force pass (the engine's hot loop calls them
+/// on plain scalars; collision/contact_kernels.hpp has the spring-dashpot ones).
+/// | expression                                     | result         | meaning                 |
+/// |------------------------------------------------|----------------|-------------------------|
+/// | `L::scalar_type`                               | S              | float or double         |
+/// | `L::has_shear`                                 | bool           | tangential forces (and  |
+/// |                                                |                | torques) exist          |
+/// | `l.contact_time()`                             | S              | shortest binary contact |
+/// |                                                |                | (dt = t_c / k)          |
+/// | `l.step_limit(rotates)`                        | `StepLimit<S>` | largest stable dt, why  |
+/// | `l.pair_kernel(σ)`                             | K              | the pair law, prepared  |
+/// | `k.template apply<Rot, Diss>(d, r2, dv, w, o)` | —              | one pair into o         |
+/// | `l.plate_kernel(σ)`                            | P              | the plate law, prepared |
+/// | `p.template apply<Rot, Diss>(up, δ, v, w, u, o)` | —            | one sphere on a plate   |
+/// | `l.pair_energy(δ)`, `l.plate_energy(δ)`        | S              | elastic energy stored   |
+/// | `l.validate()`                                 | —              | throws ParameterError   |
+/// Semantics: `o` is a ContactResult (force on sphere i per unit mass, j gets its negative;
+/// angular acceleration of each; dissipated power when `Diss`); the normal points from j to i
+/// (from the plate into the box); a pair's forces conserve momentum and never add energy.
 
 #include <concepts>
 
+#include "granlayer/collision/contact_kernels.hpp"
+#include "granlayer/collision/impact.hpp"
 #include "granlayer/core/types.hpp"
 
 namespace granlayer {
 
-/// Force on a sphere from one contact, split so torques and dissipation can be computed.
-template <class S>
-struct ContactForce {
-  Vec3<S> normal = Vec3<S>::Zero();      ///< Along n: elastic restoring plus normal damping.
-  Vec3<S> tangential = Vec3<S>::Zero();  ///< In the contact plane: shear damping (makes torque).
-};
+template <class R>
+concept ImpulsiveCollision =
+    requires(const R r, PairImpact<typename R::scalar_type, sphere_state_t<R>> pair,
+             PlateImpact<typename R::scalar_type, sphere_state_t<R>> plate) {
+      typename R::scalar_type;
+      { r.pair(pair) } -> std::convertible_to<PairChange<typename R::scalar_type>>;
+      { r.plate(plate) } -> std::convertible_to<PlateChange<typename R::scalar_type>>;
+      r.validate();
+    };
 
-template <class C>
-concept ImpulsiveCollision = requires(const C c, const Vec3<typename C::scalar_type>& n,
-                                      const Vec3<typename C::scalar_type>& v) {
-  typename C::scalar_type;
-  { c.pair_velocity_change(n, v) } -> std::convertible_to<Vec3<typename C::scalar_type>>;
-  { c.wall_velocity_change(n, v) } -> std::convertible_to<Vec3<typename C::scalar_type>>;
+namespace detail {
+template <class K, class S>
+concept PairKernelOf = requires(const K k, const S* d, S r2, const S* dv, const S* w,
+                                ContactResult<S>& out) {
+  k.template apply<false, false>(d, r2, dv, w, out);
+  k.template apply<true, true>(d, r2, dv, w, out);
 };
+template <class P, class S>
+concept PlateKernelOf = requires(const P p, S up, S overlap, const S* v, const S* w, S speed,
+                                 ContactResult<S>& out) {
+  p.template apply<false, false>(up, overlap, v, w, speed, out);
+  p.template apply<true, true>(up, overlap, v, w, speed, out);
+};
+}  // namespace detail
 
-template <class C>
-concept ContactForceModel = requires(const C c, typename C::scalar_type overlap,
-                                     const Vec3<typename C::scalar_type>& n,
-                                     const Vec3<typename C::scalar_type>& v) {
-  typename C::scalar_type;
-  { c.pair_force(overlap, n, v) } -> std::convertible_to<ContactForce<typename C::scalar_type>>;
-  { c.wall_force(overlap, n, v) } -> std::convertible_to<ContactForce<typename C::scalar_type>>;
-  { c.contact_time() } -> std::convertible_to<typename C::scalar_type>;
+template <class L>
+concept ContactForceModel = requires(const L l, typename L::scalar_type x, bool rotates) {
+  typename L::scalar_type;
+  { L::has_shear } -> std::convertible_to<bool>;
+  { l.contact_time() } -> std::convertible_to<typename L::scalar_type>;
+  { l.step_limit(rotates) } -> std::convertible_to<StepLimit<typename L::scalar_type>>;
+  { l.pair_kernel(x) } -> detail::PairKernelOf<typename L::scalar_type>;
+  { l.plate_kernel(x) } -> detail::PlateKernelOf<typename L::scalar_type>;
+  { l.pair_energy(x) } -> std::convertible_to<typename L::scalar_type>;
+  { l.plate_energy(x) } -> std::convertible_to<typename L::scalar_type>;
+  l.validate();
 };
 
 /// Either kind of collision model.

@@ -1,14 +1,17 @@
 #pragma once
 /// \file
-/// Smooth, frictionless hard spheres with constant normal restitution.
+/// Smooth, frictionless hard spheres of equal mass with constant normal restitution: the
+/// event-driven engine's default collision rule (an ImpulsiveCollision).
 
+#include "granlayer/collision/impact.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
 
 namespace granlayer {
 
-/// The hard-sphere collision rule: the normal part of the relative velocity is reversed and
-/// multiplied by the restitution; the tangential part is kept (smooth spheres exert no friction).
+/// The normal part of the relative velocity is reversed and multiplied by the restitution; the
+/// tangential part is kept (smooth spheres exert no friction). An impact the engine marks
+/// elastic (the TC model, a global sink) is given restitution 1.
 template <class S = double>
 struct HardSphereCollision {
   using scalar_type = S;
@@ -29,15 +32,24 @@ struct HardSphereCollision {
     require_positive("wall_restitution", wall_restitution);
   }
 
-  /// Δv_i for spheres i, j of equal mass with unit normal `n` = r̂_ij and relative velocity
-  /// `v_ij` = v_i − v_j; sphere j gets −Δv_i. Only called for approaching pairs (v_ij · n < 0).
-  [[nodiscard]] Vec3<S> pair_velocity_change(const Vec3<S>& n, const Vec3<S>& v_ij) const {
-    return (-(S(1) + restitution) / S(2) * n.dot(v_ij)) * n;
+  /// Equal masses: Δv_i = −(1 + e)/2 (n·v_ij) n = −Δv_j; the loss is −Δv_i·(v_ij + Δv_i),
+  /// which is (1 − e²)/4 (n·v_ij)².
+  template <class State>
+  [[nodiscard]] PairChange<S> pair(const PairImpact<S, State>& impact) const {
+    const S e = impact.elastic ? S(1) : restitution;
+    const Vec3<S>& n = impact.normal;
+    const Vec3<S> dv = (-(S(1) + e) / S(2) * n.dot(impact.velocity)) * n;
+    return {dv, -dv, -dv.dot(impact.velocity + dv)};
   }
 
-  /// Δv of a sphere moving at `v` into a plate whose unit normal `n` points into the box.
-  [[nodiscard]] Vec3<S> wall_velocity_change(const Vec3<S>& n, const Vec3<S>& v) const {
-    return (-(S(1) + wall_restitution) * n.dot(v)) * n;
+  /// Δv = −(1 + e_wall)(n·v) n in the plate's frame.
+  template <class State>
+  [[nodiscard]] PlateChange<S> plate(const PlateImpact<S, State>& impact) const {
+    const S e = impact.elastic ? S(1) : wall_restitution;
+    const Vec3<S>& n = impact.normal;
+    const Vec3<S>& v = impact.velocity;
+    const Vec3<S> dv = (-(S(1) + e) * n.dot(v)) * n;
+    return {dv, S(0.5) * (v.squaredNorm() - (v + dv).squaredNorm())};
   }
 };
 

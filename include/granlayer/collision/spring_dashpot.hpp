@@ -7,9 +7,10 @@
 /// No static friction and no tangential spring: the paper's model.
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
-#include "granlayer/collision/concepts.hpp"
+#include "granlayer/collision/contact_kernels.hpp"
 #include "granlayer/collision/restitution.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
@@ -26,9 +27,48 @@ void validate_normal(const NormalContact<S>& law, ContactPartner partner, const 
   require_underdamped(law, partner, damping_name);
 }
 
+// The largest stable step of velocity Verlet on one binary contact. The dashpots see the
+// velocity of the half step before, so on δ'' = −ω² δ − λ δ' a step maps (δ_n, v_{n−1/2}) by a
+// matrix of trace 2 − (ω dt)² − λ dt and determinant 1 − λ dt. Both eigenvalues lie inside
+// the unit circle iff (ω dt)² + 2λ dt < 4: dt < 4 / (λ + √(λ² + 4ω²)), which is 2/ω undamped
+// and falls to 0.83/ω near critical damping (λ = 2ω), where the contact lasts many times 1/ω.
 template <class S>
-Vec3<S> normal_force(const NormalContact<S>& law, S overlap, const Vec3<S>& n, S normal_speed) {
-  return (law.young * overlap - law.damping * normal_speed) * n;
+S oscillation_step(S omega2, S rate) {
+  return S(4) / (rate + std::sqrt(rate * rate + 4 * omega2));
+}
+
+// The slip of a sliding contact decays as s' = −μ s, stepped as s ← (1 − μ dt) s: stable iff
+// dt < 2/μ.
+template <class S>
+S slip_step(S rate) {
+  return rate > 0 ? S(2) / rate : std::numeric_limits<S>::infinity();
+}
+
+// The smallest of the four bounds of a spring-dashpot law: the pair's spring-dashpot
+// (ω² = 2Y, λ = 2γ_n: reduced mass m/2), the plate's (Y_w, γ_nw), the slip of a pair (μ = 7γ_s
+// with spin: 2γ_s from the two spheres' translation and 5γ_s from their spin, as I = mσ²/10;
+// 2γ_s without spin) and at a plate (μ = 3.5γ_sw, or γ_sw). A sphere held by several contacts
+// at once has stiffer modes than one contact (a compressed chain 2ω): the bound is necessary,
+// and k = 50 steps per contact keep a wide margin.
+template <class S>
+StepLimit<S> spring_dashpot_step_limit(const NormalContact<S>& sphere, const NormalContact<S>& plate,
+                                       S shear, S plate_shear, bool rotates) {
+  const S spin_share = rotates ? S(1) : S(0);
+  const StepLimit<S> limits[4] = {
+      {oscillation_step(2 * sphere.young, 2 * sphere.damping),
+       "4/(2 gamma_n + sqrt((2 gamma_n)^2 + 8Y)) of a sphere-sphere contact"},
+      {oscillation_step(plate.young, plate.damping),
+       "4/(gamma_nw + sqrt(gamma_nw^2 + 4Y_w)) of a sphere-plate contact"},
+      {slip_step((2 + 5 * spin_share) * shear),
+       rotates ? "2/(7 gamma_s) of the slip between spheres" : "2/(2 gamma_s) of the slip between spheres"},
+      {slip_step((1 + S(2.5) * spin_share) * plate_shear),
+       rotates ? "2/(3.5 gamma_sw) of the slip at a plate" : "2/gamma_sw of the slip at a plate"},
+  };
+  StepLimit<S> tightest = limits[0];
+  for (const StepLimit<S>& limit : limits) {
+    if (limit.dt < tightest.dt) tightest = limit;
+  }
+  return tightest;
 }
 
 }  // namespace detail
@@ -66,19 +106,21 @@ struct SpringDashpot {
                      "[0, inf)");
   }
 
-  /// Force per unit mass on sphere i from sphere j: overlap δ > 0, unit normal `n` from j to i,
-  /// `v_contact` the velocity of i's contact point relative to j's.
-  [[nodiscard]] ContactForce<S> pair_force(S overlap, const Vec3<S>& n,
-                                           const Vec3<S>& v_contact) const {
-    const S vn = n.dot(v_contact);
-    return {detail::normal_force(sphere, overlap, n, vn), -shear * (v_contact - vn * n)};
+  /// The pair law prepared for a force pass with spheres of diameter `sigma`.
+  [[nodiscard]] SpringDashpotPairKernel<S, true> pair_kernel(S sigma) const {
+    return {sphere, shear, sigma};
   }
-
-  /// Force per unit mass on a sphere from a plate whose normal `n` points into the box.
-  [[nodiscard]] ContactForce<S> wall_force(S overlap, const Vec3<S>& n,
-                                           const Vec3<S>& v_contact) const {
-    const S vn = n.dot(v_contact);
-    return {detail::normal_force(plate, overlap, n, vn), -plate_shear * (v_contact - vn * n)};
+  /// The plate law prepared likewise.
+  [[nodiscard]] SpringDashpotPlateKernel<S, true> plate_kernel(S sigma) const {
+    return {plate, plate_shear, sigma};
+  }
+  /// Elastic energy per unit mass stored in a sphere–sphere contact of overlap δ: Y δ²/2.
+  [[nodiscard]] S pair_energy(S overlap) const { return sphere.young * overlap * overlap / 2; }
+  /// The same in a sphere–plate contact: Y_w δ²/2.
+  [[nodiscard]] S plate_energy(S overlap) const { return plate.young * overlap * overlap / 2; }
+  /// The largest stable time step, spheres with spin (`rotates`) or without.
+  [[nodiscard]] StepLimit<S> step_limit(bool rotates) const {
+    return detail::spring_dashpot_step_limit(sphere, plate, shear, plate_shear, rotates);
   }
 
   /// The shorter of the two binary contact times: the one the time step must resolve.
@@ -115,14 +157,16 @@ struct SmoothSpringDashpot {
     detail::validate_normal(plate, ContactPartner::plate, "wall_young", "wall_gamma_n");
   }
 
-  [[nodiscard]] ContactForce<S> pair_force(S overlap, const Vec3<S>& n,
-                                           const Vec3<S>& v_contact) const {
-    return {detail::normal_force(sphere, overlap, n, n.dot(v_contact)), Vec3<S>::Zero()};
+  [[nodiscard]] SpringDashpotPairKernel<S, false> pair_kernel(S sigma) const {
+    return {sphere, S(0), sigma};
   }
-
-  [[nodiscard]] ContactForce<S> wall_force(S overlap, const Vec3<S>& n,
-                                           const Vec3<S>& v_contact) const {
-    return {detail::normal_force(plate, overlap, n, n.dot(v_contact)), Vec3<S>::Zero()};
+  [[nodiscard]] SpringDashpotPlateKernel<S, false> plate_kernel(S sigma) const {
+    return {plate, S(0), sigma};
+  }
+  [[nodiscard]] S pair_energy(S overlap) const { return sphere.young * overlap * overlap / 2; }
+  [[nodiscard]] S plate_energy(S overlap) const { return plate.young * overlap * overlap / 2; }
+  [[nodiscard]] StepLimit<S> step_limit(bool rotates) const {
+    return detail::spring_dashpot_step_limit(sphere, plate, S(0), S(0), rotates);
   }
 
   [[nodiscard]] S contact_time() const {

@@ -32,9 +32,10 @@ class ContactBatch {
  private:
   // The kernel works on packets of two doubles (one SSE2 or NEON register; a plain double
   // where neither exists): a shell list at ρ = 0.75 holds about 7 candidates, and wider groups
-  // would spend more on padding the last one than they save (docs/performance.md). Eigen's
-  // packet functions are used directly, for selects that stay in vector registers: on arrays
-  // this short, GCC compiles Eigen's `select` to a branch per lane, which mispredicts here.
+  // would spend more on padding the last one than they save (docs/notes/performance-log.md,
+  // "Taking the data-dependent branches out"). Eigen's packet functions are used directly, for
+  // selects that stay in vector registers: on arrays this short, GCC compiles Eigen's `select`
+  // to a branch per lane, which mispredicts here.
   using Packet = Eigen::internal::find_best_packet<double, 2>::type;
 
  public:

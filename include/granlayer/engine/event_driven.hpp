@@ -10,6 +10,10 @@
 /// counter, so a predicted collision whose partner has changed course since is recognised as
 /// stale when it comes due and is re-predicted instead.
 ///
+/// What an impact does to velocities is the collision rule's (the `collision` policy, an
+/// ImpulsiveCollision: collision/concepts.hpp); the engine finds when spheres meet, decides
+/// whether an impact must be elastic (below), hands the rule the impact and applies its answer.
+///
 /// Robustness rules:
 ///  - a pair found touching or overlapping (by rounding) while approaching collides at once, so
 ///    no pair tunnels (free_flight.hpp);
@@ -21,15 +25,16 @@
 ///  - the clock is rebased every `rebase_interval` events: all local times are measured from the
 ///    last rebase, so the run's length does not erode the precision of event times;
 ///  - inelastic collapse: with the TC model (Luding & McNamara 1998) a collision, with a sphere
-///    or a plate, within `tc_duration` of either sphere's previous collision is elastic, which
-///    bounds the collision rate of a collapsing cluster (against a plate too).
+///    or a plate, within `tc_duration` of either sphere's previous collision is handed to the
+///    rule marked elastic, which bounds the collision rate of a collapsing cluster (against a
+///    plate too).
 ///
 /// Gravity and vibrated plates (the `body_force` and `plates` policies, as in the soft-sphere
 /// engine). Under gravity every flight is a parabola; two spheres share the acceleration, so
 /// their relative motion stays straight and pair collision times stay those of free flight.
 /// A sphere meets a plate, still or moving as A sin(2πνt), at the earliest root of a
-/// transcendental gap function (plate_contact_time.hpp); restitution `e_wall` acts in the
-/// plate's frame. The plate's phase is kept reduced to [−π, π] at every rebase, so a long run
+/// transcendental gap function (plate_contact_time.hpp); the rule sees the sphere's velocity in
+/// the plate's frame. The plate's phase is kept reduced to [−π, π] at every rebase, so a long run
 /// loses no digits of it.
 ///  - resting rule: a sphere the plate would carry along (its rebound slower than the plate's
 ///    push can sustain) could collide ever more often and stall the clock, as a bouncing ball
@@ -48,7 +53,9 @@
 #include <vector>
 
 #include "granlayer/checkpoint/state_archive.hpp"
+#include "granlayer/collision/concepts.hpp"
 #include "granlayer/collision/hard_sphere.hpp"
+#include "granlayer/collision/impact.hpp"
 #include "granlayer/core/config.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
@@ -96,6 +103,7 @@ struct EventDrivenOptions {
 /// shell lists win from ρ ≈ 0.4 on (cell lists in dilute gases), the calendar queue beats the
 /// heap.
 struct HardSpherePolicies {
+  using collision = HardSphereCollision<double>;  ///< an ImpulsiveCollision
   using neighbors = ShellLists;             ///< ShellLists or CellCrossing
   using forcing = NoForcing;                ///< an EventForcing
   using dissipation = InelasticCollisions;  ///< a DissipationPolicy
@@ -133,7 +141,9 @@ template <Geometry G, class Policies = HardSpherePolicies>
   requires std::same_as<typename G::scalar_type, double>
 class EventDrivenEngine {
  public:
-  using Collision = HardSphereCollision<double>;
+  using Collision = typename Policies::collision;
+  /// What the collision rule keeps per sphere (NoSphereState: nothing is stored).
+  using SphereState = sphere_state_t<Collision>;
   using Neighbors = typename Policies::neighbors;
   using Forcing = typename Policies::forcing;
   using Dissipation = typename Policies::dissipation;
@@ -142,6 +152,11 @@ class EventDrivenEngine {
   using Plates = typename Policies::plates;
   using BodyForce = typename Policies::body_force;
   using Probe = typename Policies::probe;
+  static_assert(ImpulsiveCollision<Collision> &&
+                    std::same_as<typename Collision::scalar_type, double>,
+                "EventDrivenEngine: the collision policy must be an ImpulsiveCollision in double "
+                "precision (collision/concepts.hpp)");
+  static constexpr bool keeps_sphere_states = !std::is_same_v<SphereState, NoSphereState>;
   static_assert(ParticleEventQueue<Queue>);
   static_assert(EventNeighborScheme<Neighbors>);
   static constexpr bool has_gravity = BodyForce::acts;
@@ -211,6 +226,7 @@ class EventDrivenEngine {
       neighbors_.setup(geometry_, n);
     }
     spheres_.assign(std::size_t(n), Sphere{});
+    if constexpr (keeps_sphere_states) states_.assign(std::size_t(n), SphereState{});
     large_ = is_large(n);
     last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
     events_.assign(std::size_t(n), Event{});
@@ -400,6 +416,15 @@ class EventDrivenEngine {
     for (Index k = 0; k < size(); ++k) p.col(user_of_slot_[std::size_t(k)]) = geometry_.wrap(position_now(k));
     return p;
   }
+  /// The collision rule's state of each sphere, in the order they were given (rules with a
+  /// `sphere_state` only).
+  [[nodiscard]] std::vector<SphereState> sphere_states() const
+    requires keeps_sphere_states
+  {
+    std::vector<SphereState> states(spheres_.size());
+    for (std::size_t k = 0; k < states.size(); ++k) states[std::size_t(user_of_slot_[k])] = states_[k];
+    return states;
+  }
   /// Velocities (current: velocities change only at events), in the order they were given.
   [[nodiscard]] Matrix3X<double> velocities() const {
     Matrix3X<double> v(3, size());
@@ -569,7 +594,7 @@ class EventDrivenEngine {
     archive(geometry_, collision_, options_, forcing_, dissipation_, observer_, random_, queue_,
             spheres_, user_of_slot_, last_collision_, events_, neighbors_, scale_, accounts_,
             clock_, offset_, large_, events_since_rebase_, events_since_check_, counts_,
-            plates_, gravity_, probe_, phase_base_, probe_mark_);
+            plates_, gravity_, probe_, phase_base_, probe_mark_, states_);
   }
 
  private:
@@ -579,6 +604,7 @@ class EventDrivenEngine {
     const std::size_t n = spheres_.size();
     std::vector<bool> seen(n, false);
     bool fits = user_of_slot_.size() == n && last_collision_.size() == n && events_.size() == n;
+    if constexpr (keeps_sphere_states) fits = fits && states_.size() == n;
     for (std::size_t k = 0; fits && k < n; ++k) {
       const Index i = user_of_slot_[k];
       fits = i >= 0 && std::size_t(i) < n && !seen[std::size_t(i)];
@@ -620,6 +646,16 @@ class EventDrivenEngine {
   }
 
   [[nodiscard]] Sphere& sphere(Index i) { return spheres_[std::size_t(i)]; }
+  // The collision rule's state of the sphere in slot i (one shared empty object when the rule
+  // keeps none).
+  [[nodiscard]] SphereState& state_of(Index i) {
+    if constexpr (keeps_sphere_states) {
+      return states_[std::size_t(i)];
+    } else {
+      (void)i;
+      return no_state_;
+    }
+  }
   [[nodiscard]] const Sphere& sphere(Index i) const { return spheres_[std::size_t(i)]; }
 
   // Where sphere i is now, and how fast it moves: its stored state is at its own local time.
@@ -662,7 +698,8 @@ class EventDrivenEngine {
   // neighbours' cold. Two hints hide part of that: at the start of an event, the sphere whose
   // event probably follows (its state and list, fetched while this event is carried out); at
   // the end, the neighbours of the sphere whose event is next, all requested at once rather
-  // than one by one as its prediction reaches them (docs/performance.md, size ladder).
+  // than one by one as its prediction reaches them (docs/notes/performance-log.md, "Memory
+  // layout and prefetching at large N").
   void prefetch_state_of(Index i) const {
     if (i == no_particle) return;
     detail::prefetch(&spheres_[std::size_t(i)]);
@@ -789,27 +826,27 @@ class EventDrivenEngine {
     const Vec3<double> rij = geometry_.minimum_image((a.r - b.r).eval());
     const Vec3<double> n = rij.normalized();
     const Vec3<double> vij = a.v - b.v;
-    Vec3<double> dv;
     const bool tc_elastic = within_tc(i) || within_tc(j);
-    if (Dissipation::elastic_collisions || tc_elastic) {
-      dv = -n.dot(vij) * n;
-      if (tc_elastic) ++counts_.elastic_by_tc;
-    } else {
-      dv = collision_.pair_velocity_change(n, vij);
-    }
+    if (tc_elastic) ++counts_.elastic_by_tc;
     const double f = scale();
+    const PairChange<double> change = collision_.pair(PairImpact<double, SphereState>{
+        .normal = n,
+        .velocity = vij,
+        .velocity_scale = f,
+        .first = user_of_slot_[std::size_t(i)],
+        .second = user_of_slot_[std::size_t(j)],
+        .elastic = Dissipation::elastic_collisions || tc_elastic,
+        .first_state = state_of(i),
+        .second_state = state_of(j)});
     if constexpr (Observer::active) {
       const double now = time();
-      observer_.velocity_changed(now, a.v * f, (a.v + dv) * f);
-      observer_.velocity_changed(now, b.v * f, (b.v - dv) * f);
-      observer_.pair_collided(rij, dv * f);
+      observer_.velocity_changed(now, a.v * f, (a.v + change.first) * f);
+      observer_.velocity_changed(now, b.v * f, (b.v + change.second) * f);
+      observer_.pair_collided(rij, change.first * f);
     }
-    if constexpr (keeps_energy_accounts) {
-      // Loss = (|v_a|² + |v_b|² − |v_a'|² − |v_b'|²)/2 = −dv·(v_ab + dv), from the exchanged dv.
-      accounts_.dissipated -= f * f * dv.dot(vij + dv);
-    }
-    a.v += dv;
-    b.v -= dv;
+    if constexpr (keeps_energy_accounts) accounts_.dissipated += f * f * change.lost;
+    a.v += change.first;
+    b.v += change.second;
     ++a.counter;
     ++b.counter;
     a.last_partner = std::int32_t(j);
@@ -892,27 +929,32 @@ class EventDrivenEngine {
     s.r.z() = (plate == 0 ? geometry_.z_min() : geometry_.z_max()) + offset;
     const double normal = plate == 0 ? 1.0 : -1.0;
     const Vec3<double> before = s.v;
-    const double approach = (before.z() - plate_speed) * normal;  // < 0 when closing
-    const bool tc_elastic = within_tc(i);
-    double rebound = 0;  // the relative normal speed after the collision, >= 0
-    if (Dissipation::elastic_collisions || tc_elastic) {
-      rebound = -approach;
-    } else {
-      rebound = -approach * collision_.wall_restitution;
-    }
-    rebound = std::max(rebound, 0.0);
+    // The rule works in the plate's frame (its velocity change is the same in the box's).
+    const Vec3<double> relative(before.x(), before.y(), before.z() - plate_speed);
+    const PlateChange<double> change = collision_.plate(PlateImpact<double, SphereState>{
+        .normal = Vec3<double>(0, 0, normal),
+        .velocity = relative,
+        .velocity_scale = 1.0,
+        .sphere = user_of_slot_[std::size_t(i)],
+        .plate = plate,
+        .elastic = Dissipation::elastic_collisions || within_tc(i),
+        .state = state_of(i)});
+    // The relative normal speed after the collision, >= 0.
+    const double restituted = std::max(normal * (relative.z() + change.velocity.z()), 0.0);
     // The acceleration pressing the sphere on the plate: gravity and the plate's own.
     const double pressing = (g + plate_acceleration) * normal;
     const double hop = 0.5 * pressing * options_.tc_duration;
-    const double restituted = rebound;
+    double rebound = restituted;
     if (rebound < hop) {
       rebound = hop;
       ++counts_.lifted;
     }
+    s.v.x() += change.velocity.x();
+    s.v.y() += change.velocity.y();
     s.v.z() = plate_speed + normal * rebound;
     // Kinetic energy change = plate's work on the moving plate − loss in its frame + lift.
     accounts_.injected += plate_speed * (s.v.z() - before.z());
-    accounts_.dissipated += 0.5 * (approach * approach - restituted * restituted);
+    accounts_.dissipated += change.lost;
     accounts_.lifted += 0.5 * (rebound * rebound - restituted * restituted);
     finish_plate_collision(i, plate, before);
   }
@@ -924,19 +966,20 @@ class EventDrivenEngine {
     // Put the centre exactly at the contact height: rounding cannot then carry it outside.
     Sphere& s = sphere(i);
     s.r.z() = plate == 0 ? geometry_.z_min() : geometry_.z_max();
-    const Vec3<double> normal(0, 0, plate == 0 ? 1.0 : -1.0);
     const Vec3<double> before = s.v;
+    const double f = scale();
     // Plate collisions take part in the TC model: without them a sphere pressed between a plate
     // and its neighbours collapses, its collisions crowding towards a time the clock never passes.
-    if (Dissipation::elastic_collisions || within_tc(i)) {
-      s.v.z() = -s.v.z();
-    } else {
-      s.v += collision_.wall_velocity_change(normal, s.v);
-    }
-    if constexpr (keeps_energy_accounts) {
-      const double f = scale();
-      accounts_.dissipated += 0.5 * f * f * (before.squaredNorm() - s.v.squaredNorm());
-    }
+    const PlateChange<double> change = collision_.plate(PlateImpact<double, SphereState>{
+        .normal = Vec3<double>(0, 0, plate == 0 ? 1.0 : -1.0),
+        .velocity = before,
+        .velocity_scale = f,
+        .sphere = user_of_slot_[std::size_t(i)],
+        .plate = plate,
+        .elastic = Dissipation::elastic_collisions || within_tc(i),
+        .state = state_of(i)});
+    s.v += change.velocity;
+    if constexpr (keeps_energy_accounts) accounts_.dissipated += f * f * change.lost;
     finish_plate_collision(i, plate, before);
   }
 
@@ -1107,6 +1150,13 @@ class EventDrivenEngine {
   std::vector<Index> user_of_slot_;  // storage slot → the caller's sphere index
   std::vector<double> last_collision_;
   std::vector<Event> events_;
+  struct NoStates {
+    template <class Archive>
+    void visit_state(Archive&) {}
+  };
+  // The collision rule's per-sphere state, in storage order (keeps_sphere_states only).
+  GRANLAYER_NO_UNIQUE_ADDRESS std::conditional_t<keeps_sphere_states, std::vector<SphereState>, NoStates> states_;
+  GRANLAYER_NO_UNIQUE_ADDRESS NoSphereState no_state_;
 
   Neighbors neighbors_;
   ContactBatch batch_, second_batch_;  // scratch of predictions

@@ -6,7 +6,8 @@
 /// A scene is composed of (SoftSpherePolicies below)
 ///  - a store: `RoughSphereStore` (spin and torque stored: spheres rotate) or `SoftSphereStore`
 ///    (no spin);
-///  - a contact law: `SpringDashpot` (normal + viscous shear) or `SmoothSpringDashpot`;
+///  - a collision model, the contact law (a ContactForceModel, collision/concepts.hpp):
+///    `SpringDashpot` (normal + viscous shear), `SmoothSpringDashpot`, or one of the user's;
 ///  - a plate motion: `VibratedPlates` or `StillPlates`;
 ///  - a body force: `Gravity` or `NoGravity`;
 ///  - an energy probe: `NoEnergyProbe`, `PlateWorkTotals` or `PlateWorkMap`;
@@ -47,14 +48,14 @@
 #endif
 
 #include "granlayer/checkpoint/state_archive.hpp"
-#include "granlayer/collision/restitution.hpp"
+#include "granlayer/collision/concepts.hpp"
+#include "granlayer/collision/contact_kernels.hpp"
 #include "granlayer/collision/spring_dashpot.hpp"
 #include "granlayer/core/config.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/engine/detail/boxed.hpp"
-#include "granlayer/engine/detail/soft_contacts.hpp"
 #include "granlayer/engine/detail/spatial_shares.hpp"
 #include "granlayer/engine/detail/spin_barrier.hpp"
 #include "granlayer/forcing/detail/list_partners.hpp"
@@ -190,7 +191,7 @@ struct forcing_of<Policies> {
 template <class S = double>
 struct SoftSpherePolicies {
   using store = RoughSphereStore<S>;  ///< RoughSphereStore (spin) or SoftSphereStore (none)
-  using contacts = SpringDashpot<S>;  ///< SpringDashpot or SmoothSpringDashpot
+  using collision = SpringDashpot<S>;  ///< a ContactForceModel: SpringDashpot, SmoothSpringDashpot
   using plates = VibratedPlates<S>;   ///< VibratedPlates or StillPlates
   using body_force = Gravity<S>;      ///< Gravity or NoGravity
   using probe = NoEnergyProbe;        ///< NoEnergyProbe, PlateWorkTotals or PlateWorkMap
@@ -205,7 +206,7 @@ template <class Policies = SoftSpherePolicies<>>
 class TimeSteppedEngine {
  public:
   using Store = typename Policies::store;
-  using Contact = typename Policies::contacts;
+  using Collision = typename Policies::collision;
   using Plates = typename Policies::plates;
   using BodyForce = typename Policies::body_force;
   using Probe = typename Policies::probe;
@@ -214,7 +215,7 @@ class TimeSteppedEngine {
   using S = scalar_type;
 
   static constexpr bool rotates = Store::template has<field::AngularVelocity>;
-  static constexpr bool shears = Contact::has_shear;
+  static constexpr bool shears = Collision::has_shear;
   static constexpr bool has_gravity = BodyForce::acts;
   static constexpr bool plates_move = Plates::moves;
   static constexpr bool probing = Probe::active;
@@ -232,6 +233,8 @@ class TimeSteppedEngine {
   using EnergyAccounts =
       std::conditional_t<driven, KickedSoftEnergyAccounts<S>, SoftEnergyAccounts<S>>;
 
+  static_assert(ContactForceModel<Collision>, "TimeSteppedEngine: the collision policy must be a "
+                                              "ContactForceModel (collision/concepts.hpp)");
   static_assert(MovingParticles<Store> && Store::template has<field::Force>,
                 "TimeSteppedEngine: the store needs positions, velocities and forces");
   static_assert(!rotates || Store::template has<field::Torque>,
@@ -244,10 +247,10 @@ class TimeSteppedEngine {
   /// ParameterError for a parameter out of range (a time step above the stability limit and a
   /// kick rate above one pair kick per sphere and step included), for a sphere outside the
   /// plates and for a contact deeper than `options.overlap_limit`.
-  TimeSteppedEngine(Store particles, const Slab<S>& slab, Contact contacts,
+  TimeSteppedEngine(Store particles, const Slab<S>& slab, Collision collision,
                     TimeStepOptions<S> options = {}, Plates plates = {}, BodyForce gravity = {},
                     Probe probe = {}, Forcing forcing = {}, std::uint64_t seed = 1)
-      : TimeSteppedEngine(Restoring{}, std::move(particles), slab, contacts, options, plates,
+      : TimeSteppedEngine(Restoring{}, std::move(particles), slab, collision, options, plates,
                           gravity, std::move(probe), std::move(forcing)) {
     if constexpr (driven) {
       random_.reseed(seed, 0);
@@ -271,7 +274,7 @@ class TimeSteppedEngine {
   /// clock. restore() of it continues the run bit for bit, as if it had never stopped (on as
   /// many threads as it ran on).
   void save(StateWriter& writer) const {
-    writer(particles_, slab_, contacts_, options_, plates_, gravity_, probe_, forcing_);
+    writer(particles_, slab_, collision_, options_, plates_, gravity_, probe_, forcing_);
     const_cast<TimeSteppedEngine&>(*this).visit_progress(writer);
   }
 
@@ -280,14 +283,14 @@ class TimeSteppedEngine {
   [[nodiscard]] static TimeSteppedEngine restore(StateReader& reader) {
     Store particles;
     Slab<S> slab;
-    Contact contacts;
+    Collision collision;
     TimeStepOptions<S> options;
     Plates plates;
     BodyForce gravity;
     Probe probe;
     Forcing forcing;
-    reader(particles, slab, contacts, options, plates, gravity, probe, forcing);
-    TimeSteppedEngine engine(Restoring{}, std::move(particles), slab, contacts, options, plates,
+    reader(particles, slab, collision, options, plates, gravity, probe, forcing);
+    TimeSteppedEngine engine(Restoring{}, std::move(particles), slab, collision, options, plates,
                              gravity, std::move(probe), std::move(forcing));
     engine.visit_progress(reader);
     engine.check_restored();
@@ -304,12 +307,12 @@ class TimeSteppedEngine {
   struct Restoring {};
   // The scene checked and set up, the scratch sized; no force computed yet. The public
   // constructor goes on from here with the starting state, restore() with the saved one.
-  TimeSteppedEngine(Restoring, Store particles, const Slab<S>& slab, Contact contacts,
+  TimeSteppedEngine(Restoring, Store particles, const Slab<S>& slab, Collision collision,
                     TimeStepOptions<S> options, Plates plates, BodyForce gravity, Probe probe,
                     Forcing forcing)
       : particles_(std::move(particles)),
         slab_(validated(slab)),
-        contacts_(contacts),
+        collision_(collision),
         plates_(plates),
         gravity_(gravity),
         probe_(std::move(probe)),
@@ -320,10 +323,10 @@ class TimeSteppedEngine {
               std::min(options_.near_margin, options_.skin) * slab_.diameter),
         use_near_(options_.near_margin > 0 && options_.near_margin < options_.skin),
         forcing_(std::move(forcing)) {
-    contacts_.validate();
+    collision_.validate();
     plates_.validate();
     gravity_.validate();
-    dt_ = contacts_.contact_time() / options_.steps_per_contact;
+    dt_ = collision_.contact_time() / options_.steps_per_contact;
     require_stable_step();
     threads_ = std::max(1, options_.threads);
 #if !defined(_OPENMP)
@@ -472,7 +475,8 @@ class TimeSteppedEngine {
     return team_->user_view;
   }
   [[nodiscard]] const Slab<S>& slab() const { return slab_; }
-  [[nodiscard]] const Contact& contacts() const { return contacts_; }
+  /// The contact law.
+  [[nodiscard]] const Collision& collision() const { return collision_; }
   [[nodiscard]] const Plates& plates() const { return plates_; }
   /// The Verlet list, on one thread (its pairs are numbered as particles() are). Several
   /// threads keep a list each, of their own spheres in their own order: RuntimeError.
@@ -550,13 +554,14 @@ class TimeSteppedEngine {
       return S(0);
     }
   }
-  /// Elastic energy per unit sphere mass stored in sphere–sphere contacts, Σ Y δ²/2.
+  /// Elastic energy per unit sphere mass stored in sphere–sphere contacts, as the collision
+  /// model gives it (Y δ²/2 a contact for the spring-dashpot).
   [[nodiscard]] S pair_elastic_energy() const {
     const S sigma = slab_.diameter;
     S energy = 0;
     const auto add = [&](Index, Index, const Vec3<S>& d) {
       const S r = d.norm();
-      if (r < sigma) energy += contacts_.sphere.young * (sigma - r) * (sigma - r) / 2;
+      if (r < sigma) energy += collision_.pair_energy(sigma - r);
     };
     if (!team_) {
       list_.for_each_pair(particles_.positions(), add);
@@ -567,7 +572,7 @@ class TimeSteppedEngine {
     }
     return energy;
   }
-  /// Elastic energy per unit sphere mass stored in sphere–plate contacts, Σ Y_w δ²/2.
+  /// Elastic energy per unit sphere mass stored in sphere–plate contacts, likewise.
   [[nodiscard]] S plate_elastic_energy() const {
     const S sigma = slab_.diameter;
     const S bottom = plate_offset();
@@ -576,8 +581,8 @@ class TimeSteppedEngine {
       const S z = particles_.positions()(2, i);
       const S low = sigma / 2 - (z - bottom);
       const S high = z + sigma / 2 - (bottom + slab_.height);
-      if (low > 0) energy += contacts_.plate.young * low * low / 2;
-      if (high > 0) energy += contacts_.plate.young * high * high / 2;
+      if (low > 0) energy += collision_.plate_energy(low);
+      if (high > 0) energy += collision_.plate_energy(high);
     }
     return energy;
   }
@@ -738,50 +743,17 @@ class TimeSteppedEngine {
     return options;
   }
 
-  // The largest stable step of the scheme on one binary contact. The dashpots see the velocity
-  // of the half step before, so on δ'' = −ω² δ − λ δ' a step maps (δ_n, v_{n−1/2}) by a matrix
-  // of trace 2 − (ω dt)² − λ dt and determinant 1 − λ dt. Both eigenvalues lie inside the unit
-  // circle iff (ω dt)² + 2λ dt < 4: dt < 4 / (λ + √(λ² + 4ω²)), which is 2/ω undamped and falls
-  // to 0.83/ω near critical damping (λ = 2ω), where the contact lasts many times 1/ω. The slip
-  // of a sliding contact decays as s' = −μ s, stepped as s ← (1 − μ dt) s: stable iff
-  // dt < 2/μ. A sphere held by several contacts at once has stiffer modes than one contact
-  // (a compressed chain 2ω): the bound is necessary, and k = 50 keeps a wide margin.
-  static S stable_step(S omega2, S rate) {
-    return S(4) / (rate + std::sqrt(rate * rate + 4 * omega2));
-  }
-
-  // Refuses a dt at or above the smallest of the four bounds: the spring-dashpot of a pair
-  // (ω² = 2Y, λ = 2γ_n: reduced mass m/2) and of a sphere on a plate (Y_w, γ_nw), the slip of
-  // a pair (μ = 7γ_s with spin: 2γ_s from the two spheres' translation and 5γ_s from their
-  // spin, as I = mσ²/10; 2γ_s without spin) and at a plate (μ = 3.5γ_sw, or γ_sw).
+  // Refuses a dt at or above the contact law's stability limit (its step_limit()).
   void require_stable_step() const {
-    const S spin_share = rotates ? S(1) : S(0);
-    const auto slip_step = [](S rate) {
-      return rate > 0 ? S(2) / rate : std::numeric_limits<S>::infinity();
-    };
-    const S limits[4] = {
-        stable_step(2 * contacts_.sphere.young, 2 * contacts_.sphere.damping),
-        stable_step(contacts_.plate.young, contacts_.plate.damping),
-        slip_step((2 + 5 * spin_share) * shear()),
-        slip_step((1 + S(2.5) * spin_share) * plate_shear()),
-    };
-    static constexpr const char* bounds[4] = {
-        "4/(2 gamma_n + sqrt((2 gamma_n)^2 + 8Y)) of a sphere-sphere contact",
-        "4/(gamma_nw + sqrt(gamma_nw^2 + 4Y_w)) of a sphere-plate contact",
-        rotates ? "2/(7 gamma_s) of the slip between spheres" : "2/(2 gamma_s) of the slip "
-                                                                "between spheres",
-        rotates ? "2/(3.5 gamma_sw) of the slip at a plate" : "2/gamma_sw of the slip at a plate",
-    };
-    const int tightest = int(std::min_element(limits, limits + 4) - limits);
-    const S limit = limits[tightest];
-    if (!(dt_ < limit)) {
+    const StepLimit<S> limit = collision_.step_limit(rotates);
+    if (!(dt_ < limit.dt)) {
       throw ParameterError("steps_per_contact",
                            "granlayer: parameter 'steps_per_contact' = " +
                                detail::format_value(options_.steps_per_contact) + " gives dt = " +
                                detail::format_value(dt_) + " at or above the stability limit " +
-                               detail::format_value(limit) + " = " + bounds[tightest] +
+                               detail::format_value(limit.dt) + " = " + limit.bound +
                                "; allowed: > " +
-                               detail::format_value(contacts_.contact_time() / limit));
+                               detail::format_value(collision_.contact_time() / limit.dt));
     }
   }
 
@@ -1035,21 +1007,6 @@ class TimeSteppedEngine {
     return {far != 0, near_far != 0};
   }
 
-  [[nodiscard]] S shear() const {
-    if constexpr (shears) {
-      return contacts_.shear;
-    } else {
-      return S(0);
-    }
-  }
-  [[nodiscard]] S plate_shear() const {
-    if constexpr (shears) {
-      return contacts_.plate_shear;
-    } else {
-      return S(0);
-    }
-  }
-
   // Sphere–sphere forces come in two passes: a branch-free distance filter collects the listed
   // pairs in contact (most are not, and a branch on each would be mispredicted often), then the
   // kernel runs on those alone.
@@ -1115,7 +1072,7 @@ class TimeSteppedEngine {
     const std::uint8_t* codes = list.shift_codes().data();
     S* const a = into.a;
     S* const alpha = into.alpha;
-    const detail::PairConstants<S> constants(contacts_.sphere, shear(), slab_.diameter);
+    const auto kernel = collision_.pair_kernel(slab_.diameter);
     S lost_normal = 0;
     S lost_tangential = 0;
     S deepest_r2 = tally.pair_r2;
@@ -1137,9 +1094,8 @@ class TimeSteppedEngine {
       if constexpr (rotates) {
         for (int c = 0; c < 3; ++c) spin_sum[c] = w[3 * i + c] + w[3 * j + c];
       }
-      detail::ContactResult<S> contact{};
-      detail::pair_contact<S, shears, rotates, Dissipation>(constants, d, r2, dv, spin_sum,
-                                                            contact);
+      ContactResult<S> contact{};
+      kernel.template apply<rotates, Dissipation>(d, r2, dv, spin_sum, contact);
       // The one-thread kernel has no select here: in A/B runs it cost 9 % of the step.
       bool foreign = false;
       if constexpr (Shared) foreign = j >= into.foreign_from;
@@ -1522,9 +1478,7 @@ class TimeSteppedEngine {
     const S top = bottom + slab_.height;
     const S plate_speed = plates_.velocity(time_);
     const S half = dt_ / 2;
-    const S gamma_s = plate_shear();
-    const NormalContact<S> law = contacts_.plate;
-    const S spin_rate = S(5) / sigma;
+    const auto plate_law = collision_.plate_kernel(sigma);
     bool escaped = false;
     S deepest_overlap = 0;
     std::int32_t deepest = -1;
@@ -1573,11 +1527,9 @@ class TimeSteppedEngine {
       deepest_overlap = deeper ? overlap : deepest_overlap;
       deepest = deeper ? found[m] : deepest;
       deepest_plate = deeper ? plate : deepest_plate;
-      detail::ContactResult<S> contact{};
-      detail::plate_contact<S, shears, rotates, Record>(law, gamma_s, sigma, spin_rate, up,
-                                                         overlap, v + 3 * i,
-                                                         w ? w + 3 * i : nullptr, plate_speed,
-                                                         contact);
+      ContactResult<S> contact{};
+      plate_law.template apply<rotates, Record>(up, overlap, v + 3 * i, w ? w + 3 * i : nullptr,
+                                                plate_speed, contact);
       for (int c = 0; c < 3; ++c) a[3 * i + c] += contact.force[c];
       if constexpr (rotates) {
         for (int c = 0; c < 3; ++c) alpha[3 * i + c] += contact.spin_up[c];
@@ -1733,7 +1685,7 @@ class TimeSteppedEngine {
 
   Store particles_;
   Slab<S> slab_;
-  Contact contacts_;
+  Collision collision_;
   GRANLAYER_NO_UNIQUE_ADDRESS Plates plates_;
   GRANLAYER_NO_UNIQUE_ADDRESS BodyForce gravity_;
   GRANLAYER_NO_UNIQUE_ADDRESS Probe probe_;

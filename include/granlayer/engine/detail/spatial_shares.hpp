@@ -9,10 +9,10 @@
 /// y. A thread computes the contacts of its own pairs and moves its own spheres, so the cache
 /// lines of a sphere's position, velocity and force pass between cores only for the spheres of
 /// a band's edge (the cells next to another band), not every step for all (as when threads
-/// take equal runs of one shared pair list: docs/performance.md). The partner of a pair at the edge may belong to
-/// a later thread; its force goes into a buffer of the pair's thread (`foreign`), which the
-/// owner adds to its spheres after a barrier, in thread order: the result is the same for any
-/// schedule.
+/// take equal runs of one shared pair list: docs/notes/performance-log.md, "Two threads").
+/// The partner of a pair at the edge may belong to a later thread; its force goes into a
+/// buffer of the pair's thread (`foreign`), which the owner adds to its spheres after a
+/// barrier, in thread order: the result is the same for any schedule.
 ///
 /// The engine keeps its spheres in this order while it runs and `order` says whose each is:
 /// what it shows its user (particles(), sphere numbers in messages and records) is in the
