@@ -47,7 +47,7 @@ Start thermal_start(const Case& c) {
   s.r = lattice_placement(s.box, c.n, random);
   thermal_velocities(s.v, 1.0, random);
   // Melt the lattice elastically first: cooling starts from an equilibrium fluid.
-  EventDrivenEngine<PeriodicBox<>> melt(s.box, s.r, s.v);
+  EventDrivenEngine<PeriodicBox<>> melt({.geometry = s.box, .positions = s.r, .velocities = s.v});
   melt.run_collisions(10 * c.n);
   s.r = melt.positions();
   s.v = melt.velocities();
@@ -56,7 +56,8 @@ Start thermal_start(const Case& c) {
 
 // Collisions per sphere per unit time at the start, from an elastic run of the same state.
 double collision_frequency(const Start& s) {
-  EventDrivenEngine<PeriodicBox<>> elastic(s.box, s.r, s.v);
+  EventDrivenEngine<PeriodicBox<>> elastic(
+      {.geometry = s.box, .positions = s.r, .velocities = s.v});
   const Index n = s.r.cols();
   elastic.run_collisions(5 * n);
   return 2.0 * double(elastic.counts().collisions) / (double(n) * elastic.time());
@@ -67,8 +68,12 @@ void run(const Case& c) {
   const double omega0 = collision_frequency(s);
   const double e = c.restitution;
   const double haff = 6.0 / ((1 - e * e) * omega0) * (1 / std::sqrt(c.target) - 1);
-  EventDrivenEngine<PeriodicBox<>> engine(s.box, s.r, s.v, {.restitution = e},
-                                          {.tc_duration = c.tc_over_free_time / omega0});
+  EventDrivenEngine<PeriodicBox<>> engine(
+      {.geometry = s.box,
+       .positions = s.r,
+       .velocities = s.v,
+       .collision = {.restitution = e},
+       .options = {.tc_duration = c.tc_over_free_time / omega0}});
   const double e0 = engine.kinetic_energy();
   const auto budget = std::int64_t(c.budget_per_sphere * double(c.n) / 2);  // each involves two
   const std::int64_t block = std::max<std::int64_t>(1, c.n / 20);

@@ -52,7 +52,9 @@ CollisionError head_on(double k) {
       S(0.875 * sigma);
   pair.velocities().row(0) << S(0.1), S(-0.1);
   const auto law = SpringDashpot<S>::paper();
-  TimeSteppedEngine<Free<S>> engine(pair, square_slab<S>(8), law, {.steps_per_contact = S(k)});
+  TimeSteppedEngine<Free<S>> engine(
+      {.geometry = square_slab<S>(8), .particles = pair, .collision = law,
+       .options = {.steps_per_contact = S(k)}});
   const auto exact = SpringDashpot<double>::paper();
   const double e_exact = restitution(exact.sphere, ContactPartner::sphere);
   const double tc_exact = contact_time(exact.sphere, ContactPartner::sphere);
@@ -87,8 +89,11 @@ double elastic_gas_error(double k, double duration) {
   law.sphere.damping = law.plate.damping = law.shear = law.plate_shear = S(0);
   // The hot gas reaches 0.10–0.12 σ; without damping the linear spring conserves energy at
   // any depth, so the overlap limit is raised rather than the gas cooled.
-  TimeSteppedEngine<Free<S>> engine(store, slab, law,
-                                    {.steps_per_contact = S(k), .overlap_limit = S(0.3)});
+  TimeSteppedEngine<Free<S>> engine(
+      {.geometry = slab,
+       .particles = store,
+       .collision = law,
+       .options = {.steps_per_contact = S(k), .overlap_limit = S(0.3)}});
   const auto energy = [&] {
     return double(engine.kinetic_energy()) + double(engine.pair_elastic_energy()) +
            double(engine.plate_elastic_energy());
@@ -122,9 +127,12 @@ Steady vibrated_layer(double k, double settle, double duration) {
   RoughSphereStore<S> store(n);
   store.positions() = lattice_placement(slab, n, random);
   thermal_velocities(store.velocities(), 1e-4, random);
-  TimeSteppedEngine<Paper<S>> engine(store, slab, SpringDashpot<S>::paper(),
-                                     {.steps_per_contact = S(k)},
-                                     VibratedPlates<S>::from_acceleration(S(3.0), S(60.0), S(9.80)));
+  TimeSteppedEngine<Paper<S>> engine(
+      {.geometry = slab,
+       .particles = store,
+       .collision = SpringDashpot<S>::paper(),
+       .options = {.steps_per_contact = S(k)},
+       .plates = VibratedPlates<S>::from_acceleration(S(3.0), S(60.0), S(9.80))});
   engine.run_for(S(settle));
   BlockAverage samples;
   const Index every = std::max<Index>(1, engine.steps_for(S(0.005)));

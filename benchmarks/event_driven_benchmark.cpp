@@ -15,6 +15,7 @@
 #include "granlayer/dissipation/global_sink.hpp"
 #include "granlayer/engine/event_driven.hpp"
 #include "granlayer/forcing/hot_wall.hpp"
+#include "granlayer/forcing/make_forcing.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
 #include "granlayer/geometry/density.hpp"
 #include "granlayer/init/lattice_placement.hpp"
@@ -51,13 +52,7 @@ using GlobalKickInelastic = Driven<GlobalKick, InelasticCollisions>;
 
 template <class Forcing>
 Forcing paper_forcing() {
-  if constexpr (std::is_same_v<Forcing, HotWall>) {
-    return HotWall(0.1 * std::sqrt(2.0));
-  } else if constexpr (std::is_same_v<Forcing, NoForcing>) {
-    return {};
-  } else {
-    return Forcing(KickOptions{.kick = 0.1 * std::sqrt(2.0)});
-  }
+  return make_forcing<Forcing>(KickOptions{.kick = 0.1 * std::sqrt(2.0)});
 }
 
 template <class Policies>
@@ -69,9 +64,14 @@ std::unique_ptr<EventDrivenEngine<Slab<>, Policies>> melted_slab(Index n, double
   thermal_velocities(v, 1.0, random);
   constexpr bool inelastic = std::is_same_v<Policies, GlobalKickInelastic>;
   const HardSphereCollision<> rule{inelastic ? 0.9 : 1.0, inelastic ? 0.9 : 1.0};
-  auto engine = std::make_unique<EventDrivenEngine<Slab<>, Policies>>(
-      slab, r, v, rule, EventDrivenOptions{.tc_duration = inelastic ? 1e-6 : 0.0},
-      paper_forcing<typename Policies::forcing>());
+  using Engine = EventDrivenEngine<Slab<>, Policies>;
+  auto engine = std::make_unique<Engine>(
+      typename Engine::Setup{.geometry = slab,
+                             .positions = r,
+                             .velocities = v,
+                             .collision = rule,
+                             .options = {.tc_duration = inelastic ? 1e-6 : 0.0},
+                             .forcing = paper_forcing<typename Policies::forcing>()});
   engine->run_collisions(20 * n);
   return engine;
 }

@@ -36,7 +36,7 @@ const MeltedSlab& melted_slab(Index n) {
     const Matrix3X<double> r = lattice_placement(slab, n, random);
     Matrix3X<double> v(3, n);
     thermal_velocities(v, 1.0, random);
-    EventDrivenEngine<Slab<>> engine(slab, r, v);
+    EventDrivenEngine<Slab<>> engine({.geometry = slab, .positions = r, .velocities = v});
     engine.run_collisions(20 * n);
     found = cache.emplace(n, MeltedSlab{slab, engine.positions()}).first;
   }

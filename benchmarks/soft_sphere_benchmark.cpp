@@ -66,8 +66,10 @@ const RoughSphereStore<>& settled_state() {
     RoughSphereStore<> store(spheres);
     store.positions() = lattice_placement(paper_slab(), spheres, random);
     thermal_velocities(store.velocities(), 1e-4, random);
-    TimeSteppedEngine<Paper> engine(store, paper_slab(), SpringDashpot<>::paper(), {},
-                                    paper_plates());
+    TimeSteppedEngine<Paper> engine({.geometry = paper_slab(),
+                                     .particles = store,
+                                     .collision = SpringDashpot<>::paper(),
+                                     .plates = paper_plates()});
     engine.run_for(0.1);
     return engine.particles();
   }();
@@ -106,8 +108,15 @@ auto make_engine(TimeStepOptions<> options = {}) {
       return typename Policies::forcing(TimedKickOptions{.kick = 1e-9, .rate = 100});
     }
   }();
-  return TimeSteppedEngine<Policies>(store, paper_slab(), contacts, options, paper_plates(),
-                                     gravity, std::move(probe), std::move(forcing), 7);
+  return TimeSteppedEngine<Policies>({.geometry = paper_slab(),
+                                      .particles = store,
+                                      .collision = contacts,
+                                      .options = options,
+                                      .forcing = std::move(forcing),
+                                      .plates = paper_plates(),
+                                      .body_force = gravity,
+                                      .probe = std::move(probe),
+                                      .seed = 7});
 }
 
 constexpr Index steps_per_iteration = 200;

@@ -63,9 +63,13 @@ EventDrivenEngine<Slab<>, HardLayer> hard_layer() {
   const Slab<> slab{.lx = 44, .ly = 44, .height = 1.75};
   const double g_sigma = g / sigma;
   EventDrivenEngine<Slab<>, HardLayer> engine(
-      slab, start().positions, start().velocities, {.restitution = 0.869, .wall_restitution = 0.905},
-      {.tc_duration = 1e-6}, {}, {}, 1, VibratedPlates<double>::from_acceleration(gamma_accel, frequency, g_sigma),
-      Gravity<double>{.acceleration = g_sigma});
+      {.geometry = slab,
+       .positions = start().positions,
+       .velocities = start().velocities,
+       .collision = {.restitution = 0.869, .wall_restitution = 0.905},
+       .options = {.tc_duration = 1e-6},
+       .plates = VibratedPlates<double>::from_acceleration(gamma_accel, frequency, g_sigma),
+       .body_force = {.acceleration = g_sigma}});
   engine.run_until(settle);
   return engine;
 }
@@ -82,9 +86,12 @@ TimeSteppedEngine<Policies> soft_layer() {
   } else {
     contacts = SmoothSpringDashpot<>::paper();
   }
-  TimeSteppedEngine<Policies> engine(store, slab, contacts, TimeStepOptions<>{},
-                                     VibratedPlates<>::from_acceleration(gamma_accel, frequency, g),
-                                     Gravity<>{.acceleration = g});
+  TimeSteppedEngine<Policies> engine(
+      {.geometry = slab,
+       .particles = store,
+       .collision = contacts,
+       .plates = VibratedPlates<>::from_acceleration(gamma_accel, frequency, g),
+       .body_force = {.acceleration = g}});
   engine.run_for(settle);
   return engine;
 }
@@ -104,7 +111,7 @@ void BM_VibratedLayerHard(benchmark::State& state) {
   state.counters["collisions_per_second"] = benchmark::Counter(
       double(engine.counts().collisions - collisions0), benchmark::Counter::kIsRate);
   state.counters["events_per_period"] = double(engine.counts().events() - events0) / periods;
-  if (engine.max_overlap() > 1e-9) state.SkipWithError("overlap after the run");
+  if (engine.largest_overlap() > 1e-9) state.SkipWithError("overlap after the run");
 }
 BENCHMARK(BM_VibratedLayerHard)->Unit(benchmark::kMillisecond);
 

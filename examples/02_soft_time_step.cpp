@@ -40,8 +40,10 @@ std::pair<double, double> head_on(double k) {
   pair.positions() << 3.5 * sigma, 4.5 * sigma, 4 * sigma, 4 * sigma, 0.875 * sigma,
       0.875 * sigma;
   pair.velocities().row(0) << 0.1, -0.1;
-  TimeSteppedEngine<Collision> engine(pair, slab, SpringDashpot<>::paper(),
-                                      {.steps_per_contact = k});
+  TimeSteppedEngine<Collision> engine({.geometry = slab,
+                                       .particles = pair,
+                                       .collision = SpringDashpot<>::paper(),
+                                       .options = {.steps_per_contact = k}});
   double previous_gap = 0;
   for (long step = 1;; ++step) {
     engine.step();
@@ -64,11 +66,14 @@ std::pair<double, double> budget(double k) {
   RoughSphereStore<> store(150);
   store.positions() = lattice_placement(slab, 150, random);
   thermal_velocities(store.velocities(), 1e-4, random);
-  TimeSteppedEngine<Vibrated> engine(store, slab, SpringDashpot<>::paper(),
-                                     {.steps_per_contact = k},
-                                     VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80));
+  TimeSteppedEngine<Vibrated> engine(
+      {.geometry = slab,
+       .particles = store,
+       .collision = SpringDashpot<>::paper(),
+       .options = {.steps_per_contact = k},
+       .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80)});
   engine.run_for(0.2);  // past the start
-  engine.reset_energy_accounts();
+  engine.start_measurement();
   const double start = engine.kinetic_energy() + engine.potential_energy() +
                        engine.pair_elastic_energy();
   const auto clock = std::chrono::steady_clock::now();

@@ -57,10 +57,13 @@ int main(int argc, char** argv) {
 
   // The engine: collision rule, engine options, then one object per policy that has settings.
   // tc_duration switches on the TC model against inelastic collapse (the runners' 1e-5).
-  Engine engine(slab, r, v, HardSphereCollision<>{.restitution = 0.9, .wall_restitution = 0.9},
-                EventDrivenOptions{.tc_duration = 1e-5, .skin = 0.3},
-                GlobalKick(KickOptions{.kick = 0.1, .per_collision = 1}),
-                InelasticCollisions{}, /*seed=*/3);
+  Engine engine({.geometry = slab,
+                 .positions = r,
+                 .velocities = v,
+                 .collision = {.restitution = 0.9, .wall_restitution = 0.9},
+                 .options = {.tc_duration = 1e-5, .skin = 0.3},
+                 .forcing = GlobalKick({.kick = 0.1, .per_collision = 1}),
+                 .seed = 3});
 
   // Equilibrate: 50 collisions per sphere takes the crystal to the driven steady state.
   engine.run_collisions(50 * n);

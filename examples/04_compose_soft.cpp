@@ -50,16 +50,19 @@ int main(int argc, char** argv) {
   const SpringDashpot<> contacts = SpringDashpot<>::paper();
   // Plates at 60 Hz with peak acceleration Γ = 3 g: A = Γ g / (2πν)² = 0.207 mm.
   const auto plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80);
-  Engine engine(spheres, slab, contacts,
-                TimeStepOptions<>{.steps_per_contact = 50},  // dt = t_c / 50 = 14 µs
-                plates, Gravity<>{.acceleration = 9.80});
+  Engine engine({.geometry = slab,
+                 .particles = spheres,
+                 .collision = contacts,
+                 .options = {.steps_per_contact = 50},  // dt = t_c / 50 = 14 µs
+                 .plates = plates,
+                 .body_force = {.acceleration = 9.80}});
   std::printf("N = %td in %.0f x %.0f sigma, gap 1.75 sigma; dt = %.3g s, Gamma = %.2f\n", n,
               slab.lx / sigma, slab.ly / sigma, double(engine.dt()),
               plates.acceleration_ratio(9.80));
 
   engine.run_for(settle);
   // A new averaging window: the probe's sums, the energy accounts and the deepest overlap.
-  engine.reset_energy_accounts();
+  engine.start_measurement();
   auto energy = [&] {
     return engine.kinetic_energy() + engine.potential_energy() + engine.pair_elastic_energy();
   };

@@ -48,10 +48,15 @@ int main(int argc, char** argv) {
       .restitution = restitution(soft.sphere, ContactPartner::sphere),
       .wall_restitution = restitution(soft.plate, ContactPartner::plate)};
   const auto plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80);  // A = 0.207 mm
-  Engine engine(slab, r, v, collision, EventDrivenOptions{.tc_duration = 1e-6},
-                NoForcing{}, InelasticCollisions{}, /*seed=*/5, plates,
-                Gravity<double>{.acceleration = 9.80},
-                PlateWorkMap<double>(XYBins<double>(slab.lx, slab.ly, 2 * sigma)));
+  Engine engine({.geometry = slab,
+                 .positions = r,
+                 .velocities = v,
+                 .collision = collision,
+                 .options = {.tc_duration = 1e-6},
+                 .plates = plates,
+                 .body_force = {.acceleration = 9.80},
+                 .probe = PlateWorkMap<double>(XYBins<double>(slab.lx, slab.ly, 2 * sigma)),
+                 .seed = 5});
   std::printf("N = %td in 22 x 22 sigma, e = %.4f, e_wall = %.4f, Gamma = %.2f\n", n,
               collision.restitution, collision.wall_restitution, plates.acceleration_ratio(9.80));
 

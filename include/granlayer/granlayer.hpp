@@ -43,6 +43,7 @@
 #include "granlayer/forcing/concepts.hpp"
 #include "granlayer/forcing/gravity.hpp"
 #include "granlayer/forcing/hot_wall.hpp"
+#include "granlayer/forcing/make_forcing.hpp"
 #include "granlayer/forcing/none.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
 #include "granlayer/forcing/timed_kicks.hpp"
@@ -54,12 +55,14 @@
 
 #include "granlayer/engine/cell_crossing.hpp"
 #include "granlayer/engine/event_driven.hpp"
+#include "granlayer/engine/event_driven_setup.hpp"
 #include "granlayer/engine/event_queue.hpp"
 #include "granlayer/engine/free_flight.hpp"
 #include "granlayer/engine/neighbor_scheme.hpp"
 #include "granlayer/engine/plate_contact_time.hpp"
 #include "granlayer/engine/shell_lists.hpp"
 #include "granlayer/engine/time_stepped.hpp"
+#include "granlayer/engine/time_stepped_setup.hpp"
 
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/random_placement.hpp"

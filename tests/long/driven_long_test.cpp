@@ -28,14 +28,17 @@ TEST_CASE("the global sink holds the kinetic energy over 10^7 collisions", "[lon
   const Matrix3X<double> r = lattice_placement(slab, 2048, random);
   Matrix3X<double> v(3, 2048);
   thermal_velocities(v, 1.0, random);
-  EventDrivenEngine<Slab<>, KickedSink> engine(slab, r, v, {}, {},
-                                               GlobalKick(KickOptions{.kick = 0.1 * std::sqrt(2.0)}));
+  EventDrivenEngine<Slab<>, KickedSink> engine(
+      {.geometry = slab,
+       .positions = r,
+       .velocities = v,
+       .forcing = GlobalKick(KickOptions{.kick = 0.1 * std::sqrt(2.0)})});
   const double e0 = engine.kinetic_energy();
   for (int block = 0; block < 10; ++block) {
     engine.run_collisions(1000000);
     INFO("after " << (block + 1) << " million collisions");
     REQUIRE(std::abs(engine.kinetic_energy() / e0 - 1) < 1e-11);
   }
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   engine.check_invariants();
 }

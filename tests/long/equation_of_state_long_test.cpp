@@ -31,7 +31,8 @@ TEST_CASE("bulk equation of state and collision rate from 0.1 to 0.45", "[long][
     Matrix3X<double> v(3, 1000);
     const Matrix3X<double> r = lattice_placement(box, 1000, random);
     thermal_velocities(v, 1.0, random);
-    EventDrivenEngine<PeriodicBox<>, MeasuredPolicies> engine(box, r, v);
+    EventDrivenEngine<PeriodicBox<>, MeasuredPolicies> engine(
+        {.geometry = box, .positions = r, .velocities = v});
     engine.run_collisions(500000);
     const double temperature = granular_temperature(engine.velocities()).total;
     BlockAverage z;
@@ -62,11 +63,11 @@ TEST_CASE("ten million collisions at rho = 0.80 leave no overlap and conserve en
   Matrix3X<double> v(3, 2048);
   const Matrix3X<double> r = lattice_placement(slab, 2048, random);
   thermal_velocities(v, 1.0, random);
-  EventDrivenEngine<Slab<>> engine(slab, r, v);
+  EventDrivenEngine<Slab<>> engine({.geometry = slab, .positions = r, .velocities = v});
   const double e0 = engine.kinetic_energy();
   for (int block = 0; block < 10; ++block) {
     engine.run_collisions(1000000);
-    CHECK(engine.max_overlap() < 1e-9);
+    CHECK(engine.largest_overlap() < 1e-9);
   }
   // Rounding adds a few ulps per collision, as a random walk: √(10⁷)·1e-16 ≈ 3e-13.
   CHECK(std::abs(engine.kinetic_energy() / e0 - 1) < 1e-10);

@@ -68,9 +68,13 @@ Reading soft_run(int seed, double shorter) {
   SoftSphereStore<> store(spheres);
   store.positions() = s.r;
   store.velocities() = s.v;
-  TimeSteppedEngine<Smooth> engine(store, layer(), contacts, {}, plates(), Gravity<>{.acceleration = g});
+  TimeSteppedEngine<Smooth> engine({.geometry = layer(),
+                                    .particles = store,
+                                    .collision = contacts,
+                                    .plates = plates(),
+                                    .body_force = Gravity<>{.acceleration = g}});
   engine.run_for(settle);
-  engine.reset_energy_accounts();
+  engine.start_measurement();
   const Index chunk = engine.steps_for(1 / (10 * frequency));
   double sum = 0;
   int samples = 0;
@@ -86,10 +90,15 @@ Reading hard_run(int seed) {
   const SpringDashpot<> paper = SpringDashpot<>::paper();
   const Start s = start(seed);
   EventDrivenEngine<Slab<>, Hard> engine(
-      layer(), s.r, s.v,
-      {.restitution = restitution(paper.sphere, ContactPartner::sphere),
-       .wall_restitution = restitution(paper.plate, ContactPartner::plate)},
-      {.tc_duration = 1e-6}, {}, {}, std::uint64_t(seed), plates(), Gravity<>{.acceleration = g});
+      {.geometry = layer(),
+       .positions = s.r,
+       .velocities = s.v,
+       .collision = {.restitution = restitution(paper.sphere, ContactPartner::sphere),
+                     .wall_restitution = restitution(paper.plate, ContactPartner::plate)},
+       .options = {.tc_duration = 1e-6},
+       .plates = plates(),
+       .body_force = Gravity<>{.acceleration = g},
+       .seed = std::uint64_t(seed)});
   engine.run_until(settle);
   engine.start_measurement();
   double sum = 0;
@@ -98,7 +107,7 @@ Reading hard_run(int seed) {
     engine.run_until(settle + (samples + 1) / (10 * frequency));
     sum += granular_temperature(engine.velocities()).horizontal;
   }
-  CHECK(engine.max_overlap() < 1e-9 * sigma);
+  CHECK(engine.largest_overlap() < 1e-9 * sigma);
   return {sum / samples, engine.probe().power()};
 }
 

@@ -52,12 +52,14 @@ TEST_CASE("the vibrated layer shows a cold, dense square region fed less by the 
   store.positions() = lattice_placement(slab, n, random);
   thermal_velocities(store.velocities(), 1e-4, random);
   const XYBins<> bins(slab.lx, slab.ly, 2 * sigma);
-  TimeSteppedEngine<Mapped> engine(store, slab, SpringDashpot<>::paper(), {},
-                                   VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
-                                   PlateWorkMap<>(bins));
+  TimeSteppedEngine<Mapped> engine({.geometry = slab,
+                                    .particles = store,
+                                    .collision = SpringDashpot<>::paper(),
+                                    .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80),
+                                    .probe = PlateWorkMap<>(bins)});
   // Throughout, no sphere may leave the plates: the engine throws if one does.
   engine.run_for(3.0);
-  engine.reset_energy_accounts();
+  engine.start_measurement();
 
   LayerFields<> fields(bins);
   Psi8Meter<Slab<>> meter(slab);

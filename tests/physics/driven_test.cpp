@@ -65,8 +65,14 @@ EventDrivenEngine<G, Policies> start(const G& g, Index n, std::uint64_t seed, do
   Matrix3X<double> v(3, n);
   thermal_velocities(v, 1.0, random);
   const EventDrivenOptions options{.tc_duration = e < 1 ? 1e-6 : 0.0};
-  return EventDrivenEngine<G, Policies>(g, r, v, HardSphereCollision<>{e, e}, options, forcing,
-                                        dissipation, seed);
+  return EventDrivenEngine<G, Policies>({.geometry = g,
+                                         .positions = r,
+                                         .velocities = v,
+                                         .collision = HardSphereCollision<>{e, e},
+                                         .options = options,
+                                         .forcing = forcing,
+                                         .dissipation = dissipation,
+                                         .seed = seed});
 }
 
 // Rounding bound for a sum of M vectors of size ~v: a few ulps of v per term, random signs.
@@ -99,7 +105,7 @@ TEMPLATE_TEST_CASE("pair kicks conserve momentum exactly", "[driven][physics]", 
 
 TEST_CASE("the hot wall keeps the in-plane momentum one owed kick from its start", "[driven][physics]") {
   const Slab<> slab = square_slab_for_density<double>(400, 0.6);
-  auto engine = start<Driven<HotWall>>(slab, 400, 7, 0.9, HotWall(0.3));
+  auto engine = start<Driven<HotWall>>(slab, 400, 7, 0.9, HotWall({.kick = 0.3}));
   const Vec3<double> p0 = engine.momentum();
   for (int block = 0; block < 100; ++block) {
     engine.run_collisions(1000);
@@ -156,7 +162,7 @@ TEMPLATE_TEST_CASE("the global sink holds the kinetic energy to rounding", "[dri
   const auto accounts = engine.energy_accounts();
   CHECK(accounts.injected > 0.01 * e0);
   CHECK_THAT(accounts.dissipated, WithinRel(accounts.injected, 1e-9));
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   engine.check_invariants();
 }
 
@@ -186,7 +192,7 @@ TEMPLATE_TEST_CASE("a driven inelastic gas reaches a steady state", "[driven][ph
   const Slab<> slab = square_slab_for_density<double>(500, 0.6);
   TestType forcing = [] {
     if constexpr (std::is_same_v<TestType, HotWall>) {
-      return HotWall(0.5);
+      return HotWall({.kick = 0.5});
     } else {
       return TestType(KickOptions{.kick = 0.2});
     }
@@ -220,6 +226,6 @@ TEMPLATE_TEST_CASE("a driven inelastic gas reaches a steady state", "[driven][ph
   for (int k = 200; k < 400; ++k) second_half.add(temperatures[std::size_t(k)]);
   const double quarter_error = std::sqrt(2.0) * second_half.standard_error();
   CHECK(std::abs(third.mean() - fourth.mean()) < 4 * std::sqrt(2.0) * quarter_error);
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   engine.check_invariants();  // and no sphere outside the plates
 }

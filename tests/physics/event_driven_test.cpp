@@ -32,7 +32,8 @@ TEMPLATE_TEST_CASE("two spheres collide when and how kinematics says", "[event_d
     Matrix3X<double> v(3, 2);
     r << 3.5, 6.5, 5, 5, 5, 5;
     v << 1, -1, 0.3, 0.3, -0.2, -0.2;  // a common transverse drift changes nothing
-    EventDrivenEngine<PeriodicBox<>, TestType> engine(box, r, v, {.restitution = e});
+    EventDrivenEngine<PeriodicBox<>, TestType> engine(
+        {.geometry = box, .positions = r, .velocities = v, .collision = {.restitution = e}});
     engine.run_collisions(1);
     CHECK_THAT(engine.time(), WithinRel(1.0, 1e-14));
     const Matrix3X<double>& after = engine.velocities();
@@ -50,7 +51,8 @@ TEMPLATE_TEST_CASE("a collision across the periodic boundary uses the nearest im
   Matrix3X<double> v(3, 2);
   r << 0.4, 5.4, 3, 3, 3, 3;  // 1.0 apart through the x = 0 face
   v << -1, 1, 0, 0, 0, 0;
-  EventDrivenEngine<PeriodicBox<>, TestType> engine(box, r, v);
+  EventDrivenEngine<PeriodicBox<>, TestType> engine(
+      {.geometry = box, .positions = r, .velocities = v});
   engine.run_collisions(1);
   CHECK_THAT(engine.time(), WithinAbs(0.0, 1e-15));  // touching and approaching: collide now
   CHECK_THAT(engine.velocities()(0, 0), WithinAbs(1.0, 1e-15));
@@ -71,7 +73,7 @@ TEMPLATE_TEST_CASE("an elastic slab conserves energy and in-plane momentum, with
     CHECK(std::abs(engine.kinetic_energy() / e0 - 1) < 1e-11);
     CHECK_THAT(engine.momentum().x() - p0.x(), WithinAbs(0.0, 1e-10));
     CHECK_THAT(engine.momentum().y() - p0.y(), WithinAbs(0.0, 1e-10));
-    CHECK(engine.max_overlap() < 1e-9);
+    CHECK(engine.largest_overlap() < 1e-9);
     CHECK(engine.counts().wall_collisions > 0);
     engine.check_invariants();
   }
@@ -85,7 +87,7 @@ TEMPLATE_TEST_CASE("an elastic fluid in the periodic box conserves energy and mo
   engine.run_collisions(200000);
   CHECK(std::abs(engine.kinetic_energy() / e0 - 1) < 1e-11);
   CHECK_THAT(engine.momentum().norm(), WithinAbs(0.0, 1e-10));
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   engine.check_invariants();
 }
 
@@ -109,17 +111,36 @@ TEST_CASE("bad engine input is refused naming the parameter", "[event_driven][er
   Matrix3X<double> r(3, 1);
   r << 5, 5, 0.875;
   Matrix3X<double> v = Matrix3X<double>::Zero(3, 1);
-  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {.restitution = 1.5}), ParameterError);
-  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, Matrix3X<double>::Zero(3, 2)), ParameterError);
-  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(Slab<>{.lx = 2.5, .ly = 10}, r, v), ParameterError);
+  CHECK_THROWS_AS(
+      EventDrivenEngine<Slab<>>(
+          {.geometry = slab, .positions = r, .velocities = v, .collision = {.restitution = 1.5}}),
+      ParameterError);
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>({.geometry = slab,
+                                             .positions = r,
+                                             .velocities = Matrix3X<double>::Zero(3, 2)}),
+                  ParameterError);
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(
+                      {.geometry = Slab<>{.lx = 2.5, .ly = 10}, .positions = r, .velocities = v}),
+                  ParameterError);
   Matrix3X<double> outside = r;
   outside(2, 0) = 0.2;  // below σ/2: inside the bottom plate
-  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, outside, v), ParameterError);
-  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {}, {.tc_duration = -1}), ParameterError);
+  CHECK_THROWS_AS(
+      EventDrivenEngine<Slab<>>({.geometry = slab, .positions = outside, .velocities = v}),
+      ParameterError);
+  CHECK_THROWS_AS(
+      EventDrivenEngine<Slab<>>(
+          {.geometry = slab, .positions = r, .velocities = v, .options = {.tc_duration = -1}}),
+      ParameterError);
   Matrix3X<double> pair(3, 2);
   pair << 5, 5.9, 5, 5, 0.875, 0.875;  // 0.9 apart: overlapping
-  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, pair, Matrix3X<double>::Zero(3, 2)), ParameterError);
-  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>(slab, r, v, {}, {.skin = 0}), ParameterError);
+  CHECK_THROWS_AS(EventDrivenEngine<Slab<>>({.geometry = slab,
+                                             .positions = pair,
+                                             .velocities = Matrix3X<double>::Zero(3, 2)}),
+                  ParameterError);
+  CHECK_THROWS_AS(
+      EventDrivenEngine<Slab<>>(
+          {.geometry = slab, .positions = r, .velocities = v, .options = {.skin = 0}}),
+      ParameterError);
 }
 
 TEST_CASE("cell and list schemes, heap and calendar queues give the same trajectory",

@@ -79,9 +79,13 @@ TEMPLATE_TEST_CASE("free fall between still plates: bounce times and heights in 
   const std::array<double, 4> h{0.7, 0.5, 0.3, 0.05};
   const Matrix3X<double> r = separate_columns({z_min + h[0], z_min + h[1], z_min + h[2]}, z_min + h[3]);
   const Matrix3X<double> v = Matrix3X<double>::Zero(3, 4);
-  EventDrivenEngine<Slab<>, TestType> engine(slab, r, v, {.restitution = 1, .wall_restitution = 1},
-                                             {.tc_duration = 1e-9, .rebase_interval = 64}, {}, {},
-                                             1, {}, Gravity<double>{.acceleration = 1});
+  EventDrivenEngine<Slab<>, TestType> engine(
+      {.geometry = slab,
+       .positions = r,
+       .velocities = v,
+       .collision = {.restitution = 1, .wall_restitution = 1},
+       .options = {.tc_duration = 1e-9, .rebase_interval = 64},
+       .body_force = Gravity<double>{.acceleration = 1}});
   const double t_end = 200.5;
   engine.run_until(t_end);
   const Matrix3X<double> p = engine.positions();
@@ -121,7 +125,7 @@ TEST_CASE("an elastic gas under gravity conserves energy and balances its weight
   const double balance = engine.momentum().z() - p0.z() - (impulse[0] + impulse[1] - weight);
   CHECK_THAT(balance, WithinAbs(0.0, 1e-9 * weight));
   CHECK_THAT(engine.momentum().x() - p0.x(), WithinAbs(0.0, 1e-10));
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   CHECK(engine.counts().wall_collisions > 0);
   engine.check_invariants();
 }
@@ -135,9 +139,13 @@ TEST_CASE("the resting rule: a sphere settled on a still plate hops once per tc"
   const double tc = 1e-3;
   const Matrix3X<double> r = separate_columns({1.0, 1.1, 1.2}, 0.8);
   const Matrix3X<double> v = Matrix3X<double>::Zero(3, 4);
-  EventDrivenEngine<Slab<>, Falling> engine(slab, r, v, {.restitution = 0.5, .wall_restitution = 0.5},
-                                            {.tc_duration = tc}, {}, {}, 1, {},
-                                            Gravity<double>{.acceleration = 1});
+  EventDrivenEngine<Slab<>, Falling> engine(
+      {.geometry = slab,
+       .positions = r,
+       .velocities = v,
+       .collision = {.restitution = 0.5, .wall_restitution = 0.5},
+       .options = {.tc_duration = tc},
+       .body_force = Gravity<double>{.acceleration = 1}});
   engine.run_until(10.0);  // settled: the last bounce starting from rest takes < 2 time units
   const std::int64_t before = engine.counts().wall_collisions;
   const double t0 = engine.time();
@@ -166,9 +174,14 @@ TEST_CASE("a sphere riding a vibrated plate leaves it where the plate's fall out
   Matrix3X<double> r = separate_columns({0.5, 0.5, 0.5}, 0.5);
   // Start at rest on the plate a little before the phase where it pushes hardest (θ = −π/2).
   Matrix3X<double> v = Matrix3X<double>::Zero(3, 4);
-  EventDrivenEngine<Slab<>, Shaken> engine(slab, r, v, {.restitution = 0.5, .wall_restitution = 0.01},
-                                           {.tc_duration = tc, .rebase_interval = 100}, {}, {}, 1, plates,
-                                           Gravity<double>{.acceleration = g});
+  EventDrivenEngine<Slab<>, Shaken> engine(
+      {.geometry = slab,
+       .positions = r,
+       .velocities = v,
+       .collision = {.restitution = 0.5, .wall_restitution = 0.01},
+       .options = {.tc_duration = tc, .rebase_interval = 100},
+       .plates = plates,
+       .body_force = Gravity<double>{.acceleration = g}});
   // Find the first flight far longer than a hop: the take-off.
   double last_time = engine.time();
   std::int64_t last_count = engine.counts().wall_collisions;
@@ -221,7 +234,7 @@ TEST_CASE("vibrated plates: the energy budget closes, and the probe records the 
       // exchange with U in flight.
       CHECK_THAT(probe.work(0) + probe.work(1), WithinAbs(e1 - e0, 1e-10 * throughput));
     }
-    CHECK(engine.max_overlap() < 1e-9);
+    CHECK(engine.largest_overlap() < 1e-9);
     engine.check_invariants();
   }
 }
@@ -241,7 +254,7 @@ TEST_CASE("vibrated plates without gravity drive a layer whose momentum balance 
   const double throughput = accounts.injected + accounts.dissipated + e0;
   CHECK_THAT(engine.kinetic_energy() - e0 - (accounts.injected - accounts.dissipated + accounts.lifted),
              WithinAbs(0.0, 1e-10 * throughput));
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   engine.check_invariants();
 }
 

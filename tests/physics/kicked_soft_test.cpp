@@ -50,8 +50,11 @@ TimeSteppedEngine<KickedGas<Rule>> kicked_gas(TimedKickOptions kicks, std::uint6
   SoftSphereStore<> store(300);
   store.positions() = lattice_placement(slab, 300, random);
   thermal_velocities(store.velocities(), 1e-4, random);
-  return TimeSteppedEngine<KickedGas<Rule>>(store, slab, paper_smooth(), {}, {}, {}, {},
-                                            TimedKicks<Rule>(kicks), seed);
+  return TimeSteppedEngine<KickedGas<Rule>>({.geometry = slab,
+                                             .particles = store,
+                                             .collision = paper_smooth(),
+                                             .forcing = TimedKicks<Rule>(kicks),
+                                             .seed = seed});
 }
 
 // side × side spheres at rest on a square grid `spacing` σ apart, midway between the plates:
@@ -69,8 +72,12 @@ TimeSteppedEngine<KickedGas<Rule>> resting_grid(Index side, double spacing, Time
     }
   }
   store.velocities().setZero();
-  return TimeSteppedEngine<KickedGas<Rule>>(store, slab, paper_smooth(), {.threads = threads}, {},
-                                            {}, {}, TimedKicks<Rule>(kicks), 11);
+  return TimeSteppedEngine<KickedGas<Rule>>({.geometry = slab,
+                                             .particles = store,
+                                             .collision = paper_smooth(),
+                                             .options = {.threads = threads},
+                                             .forcing = TimedKicks<Rule>(kicks),
+                                             .seed = 11});
 }
 
 double total_energy(const auto& engine) {
@@ -215,7 +222,7 @@ TEMPLATE_TEST_CASE("A kicked inelastic gas settles where the kicks balance the d
   };
   const auto window = [&]() {
     Window w;
-    engine.reset_energy_accounts();
+    engine.start_measurement();
     const Index kicks_before = engine.forcing().kicks();
     const double e0 = total_energy(engine);
     for (int sample = 0; sample < 150; ++sample) {

@@ -31,7 +31,7 @@ MeasuredEngine<G> start(const G& g, Index n, std::uint64_t seed) {
   const Matrix3X<double> r = lattice_placement(g, n, random);
   Matrix3X<double> v(3, n);
   thermal_velocities(v, 1.0, random);
-  return MeasuredEngine<G>(g, r, v);
+  return MeasuredEngine<G>({.geometry = g, .positions = r, .velocities = v});
 }
 
 // Σ (z_i − H/2) v_z,i: the boundary term of the virial identity in z.

@@ -56,8 +56,10 @@ Measured pair_collision(const Contact& law, double steps_per_contact) {
   store.positions().col(1) << 4.5 * sigma, 4 * sigma, z;
   store.velocities().col(0) << 0.1, 0, 0;
   store.velocities().col(1) << -0.1, 0, 0;
-  TimeSteppedEngine<Free> engine(store, small_slab(), law,
-                                 {.steps_per_contact = steps_per_contact});
+  TimeSteppedEngine<Free> engine({.geometry = small_slab(),
+                                  .particles = store,
+                                  .collision = law,
+                                  .options = {.steps_per_contact = steps_per_contact}});
   double gap_before = 0;
   for (int step = 1; step < 100000; ++step) {
     engine.step();
@@ -82,8 +84,10 @@ Measured plate_collision(const Contact& law, double steps_per_contact) {
   store.velocities().col(0) << 0, 0, -0.1;
   const SmoothSpringDashpot<> smooth{.sphere = law.sphere, .plate = law.plate};
   // The plate's contact time is the longer one; resolve it as the pair's would be.
-  TimeSteppedEngine<SmoothFree> engine(store, small_slab(), smooth,
-                                       {.steps_per_contact = steps_per_contact});
+  TimeSteppedEngine<SmoothFree> engine({.geometry = small_slab(),
+                                        .particles = store,
+                                        .collision = smooth,
+                                        .options = {.steps_per_contact = steps_per_contact}});
   double gap_before = 0;
   for (int step = 1; step < 100000; ++step) {
     engine.step();
@@ -161,7 +165,8 @@ TEST_CASE("A sphere at rest on the plate sinks in by g/Y_w") {
   RoughSphereStore<> store(1);
   store.positions().col(0) << 4 * sigma, 4 * sigma, 0.5 * sigma;
   const auto law = SpringDashpot<>::paper();
-  TimeSteppedEngine<Resting> engine(store, small_slab(), law);
+  TimeSteppedEngine<Resting> engine(
+      {.geometry = small_slab(), .particles = store, .collision = law});
   engine.run_for(0.3);  // the contact's damping rate γ/2 = 100/s: 30 e-foldings
   const double overlap = 0.5 * sigma - engine.particles().positions()(2, 0);
   CHECK_THAT(overlap, WithinRel(9.80 / law.plate.young, 1e-9));
@@ -174,7 +179,8 @@ TEST_CASE("Shear on the plate brings a sliding sphere to rolling at 5/7 of its s
   store.positions().col(0) << 4 * sigma, 4 * sigma, 0.5 * sigma - 9.80 / law.plate.young;
   const double v0 = 0.05;
   store.velocities().col(0) << v0, 0, 0;
-  TimeSteppedEngine<Resting> engine(store, small_slab(), law);
+  TimeSteppedEngine<Resting> engine(
+      {.geometry = small_slab(), .particles = store, .collision = law});
   engine.run_for(0.1);  // slip decays at 3.5 γ_s = 700/s
   const double v = engine.particles().velocities()(0, 0);
   const double spin = engine.particles().angular_velocities()(1, 0);
@@ -201,10 +207,14 @@ auto vibrated_layer(double steps_per_contact, int threads = 1,
                     ThreadShares shares = ThreadShares::equal) {
   const Slab<> slab = small_slab(16.0);
   const RoughSphereStore<> store = small_layer();
-  return TimeSteppedEngine<Probed>(store, slab, SpringDashpot<>::paper(),
-                                   {.steps_per_contact = steps_per_contact, .threads = threads,
-                                    .thread_shares = shares},
-                                   VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80));
+  return TimeSteppedEngine<Probed>(
+      {.geometry = slab,
+       .particles = store,
+       .collision = SpringDashpot<>::paper(),
+       .options = {.steps_per_contact = steps_per_contact,
+                   .threads = threads,
+                   .thread_shares = shares},
+       .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80)});
 }
 
 }  // namespace
@@ -215,7 +225,7 @@ TEST_CASE("Plate work balances kinetic, potential and elastic energy and dissipa
   for (const double k : {50.0, 100.0}) {
     auto engine = vibrated_layer(k);
     engine.run_for(0.2);  // twelve periods: past the start's settling
-    engine.reset_energy_accounts();
+    engine.start_measurement();
     const double e0 = engine.kinetic_energy() + engine.potential_energy();
     const double u0 = engine.pair_elastic_energy();
     const double w0 = engine.plate_elastic_energy();
@@ -259,7 +269,8 @@ TEST_CASE("Sphere–sphere forces conserve horizontal momentum") {
   thermal_velocities(store.velocities(), 1e-3, random);
   const auto smooth = SmoothSpringDashpot<>::paper();
   // Smooth plates push along z only, so the x–y momentum is the pairs' alone.
-  TimeSteppedEngine<SmoothFree> engine(store, slab, smooth);
+  TimeSteppedEngine<SmoothFree> engine(
+      {.geometry = slab, .particles = store, .collision = smooth});
   const Vec3<double> p0 = engine.particles().velocities().rowwise().sum();
   const double scale = engine.particles().velocities().cwiseAbs().sum();
   engine.run(5000);
@@ -317,10 +328,13 @@ TEST_CASE("The energy map does not depend on the thread count beyond rounding") 
   };
   const Slab<> slab = small_slab(16.0);
   const auto map_on = [&](int threads) {
-    TimeSteppedEngine<Mapped> engine(small_layer(), slab, SpringDashpot<>::paper(),
-                                     {.threads = threads},
-                                     VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
-                                     PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
+    TimeSteppedEngine<Mapped> engine(
+        {.geometry = slab,
+         .particles = small_layer(),
+         .collision = SpringDashpot<>::paper(),
+         .options = {.threads = threads},
+         .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80),
+         .probe = PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma))});
     engine.run(600);
     return engine.probe();
   };
@@ -343,9 +357,12 @@ TEST_CASE("On several threads the engine shows the spheres in the order they wer
   const Slab<> slab = small_slab(16.0);
   const RoughSphereStore<> store = small_layer();
   const auto engine_on = [&](int threads) {
-    return TimeSteppedEngine<Probed>(store, slab, SpringDashpot<>::paper(),
-                                     {.threads = threads},
-                                     VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80));
+    return TimeSteppedEngine<Probed>(
+        {.geometry = slab,
+         .particles = store,
+         .collision = SpringDashpot<>::paper(),
+         .options = {.threads = threads},
+         .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80)});
   };
   auto one = engine_on(1);
   auto two = engine_on(2);
@@ -368,7 +385,8 @@ TEST_CASE("Bad soft-sphere settings are refused by name") {
   const auto law = SpringDashpot<>::paper();
   const auto refused = [&](TimeStepOptions<> options, const char* name) {
     try {
-      TimeSteppedEngine<Free> engine(store, small_slab(), law, options);
+      TimeSteppedEngine<Free> engine(
+          {.geometry = small_slab(), .particles = store, .collision = law, .options = options});
       FAIL("accepted a bad " << name);
     } catch (const ParameterError& error) {
       CHECK(error.parameter() == name);
@@ -384,12 +402,17 @@ TEST_CASE("Bad soft-sphere settings are refused by name") {
   sluggish.sphere.damping = 0.999 * std::sqrt(2 * law.sphere.young);
   sluggish.plate.damping = 0.999 * 2 * std::sqrt(law.plate.young);
   try {
-    TimeSteppedEngine<Free> engine(store, small_slab(), sluggish, {.steps_per_contact = 4.0});
+    TimeSteppedEngine<Free> engine({.geometry = small_slab(),
+                                    .particles = store,
+                                    .collision = sluggish,
+                                    .options = {.steps_per_contact = 4.0}});
     FAIL("accepted a step above the stability limit");
   } catch (const ParameterError& error) {
     CHECK(error.parameter() == "steps_per_contact");
     CHECK_THAT(std::string(error.what()), Catch::Contains("stability limit"));
   }
   store.positions()(2, 0) = 2 * sigma;  // above the lid
-  CHECK_THROWS_AS(TimeSteppedEngine<Free>(store, small_slab(), law), ParameterError);
+  CHECK_THROWS_AS(
+      TimeSteppedEngine<Free>({.geometry = small_slab(), .particles = store, .collision = law}),
+      ParameterError);
 }

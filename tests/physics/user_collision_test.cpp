@@ -97,7 +97,10 @@ TEST_CASE("a user's speed-dependent restitution acts in sphere and plate collisi
     Matrix3X<double> v(3, 2);
     r << 3.5, 6.5, 5, 5, 5, 5;
     v << closing / 2, -closing / 2, 0.3, 0.3, 0, 0;
-    EventDrivenEngine<PeriodicBox<>, Slowing> engine(box, r, v, SlowingRestitution{.u0 = 0.5});
+    EventDrivenEngine<PeriodicBox<>, Slowing> engine({.geometry = box,
+                                                      .positions = r,
+                                                      .velocities = v,
+                                                      .collision = SlowingRestitution{.u0 = 0.5}});
     engine.run_collisions(1);
     const Matrix3X<double> after = engine.velocities();
     const double e = 1 / (1 + closing / 0.5);
@@ -113,7 +116,10 @@ TEST_CASE("a user's speed-dependent restitution acts in sphere and plate collisi
     Matrix3X<double> v(3, 1);
     r << 3, 3, 0.8;
     v << 0.1, 0, -u;
-    EventDrivenEngine<Slab<>, Slowing> engine(slab, r, v, SlowingRestitution{.plate_u0 = 2});
+    EventDrivenEngine<Slab<>, Slowing> engine({.geometry = slab,
+                                               .positions = r,
+                                               .velocities = v,
+                                               .collision = SlowingRestitution{.plate_u0 = 2}});
     engine.run_until(0.45 / u);  // the plate is 0.3 below the centre: met at 0.3/u, once
     REQUIRE(engine.counts().wall_collisions == 1);
     CHECK_THAT(engine.velocities()(2, 0), WithinRel(u / (1 + u / 2), 1e-14));
@@ -130,7 +136,8 @@ TEST_CASE("a user's rule keeps state per sphere, in the caller's numbering",
   Matrix3X<double> v(3, 2);
   r << 6.5, 3.5, 5, 5, 5, 5;
   v << -1, 1, 0, 0, 0, 0;
-  EventDrivenEngine<PeriodicBox<>, Remembered> pair(box, r, v);
+  EventDrivenEngine<PeriodicBox<>, Remembered> pair(
+      {.geometry = box, .positions = r, .velocities = v});
   pair.run_collisions(1);
   const std::vector<Remembering::sphere_state> states = pair.sphere_states();
   CHECK(states[0].partner == 1);
@@ -144,7 +151,8 @@ TEST_CASE("a user's rule keeps state per sphere, in the caller's numbering",
   const Matrix3X<double> start = lattice_placement(slab, n, random);
   Matrix3X<double> u(3, n);
   thermal_velocities(u, 1.0, random);
-  EventDrivenEngine<Slab<>, Remembered> gas(slab, start, u);
+  EventDrivenEngine<Slab<>, Remembered> gas(
+      {.geometry = slab, .positions = start, .velocities = u});
   gas.run_collisions(20 * n);
   const auto total = [](const std::vector<Remembering::sphere_state>& all) {
     std::int64_t sum = 0;
@@ -263,7 +271,10 @@ TEST_CASE("a user's Hertzian contact gives the closed-form binary collision",
   store.velocities().col(0) << 0.1, 0, 0;
   store.velocities().col(1) << -0.1, 0, 0;
   const Slab<> slab{.lx = 8 * sigma, .ly = 8 * sigma, .height = 1.75 * sigma, .diameter = sigma};
-  TimeSteppedEngine<HertzPair> engine(store, slab, law, {.steps_per_contact = k});
+  TimeSteppedEngine<HertzPair> engine({.geometry = slab,
+                                       .particles = store,
+                                       .collision = law,
+                                       .options = {.steps_per_contact = k}});
   const double energy = engine.kinetic_energy();
   double gap_before = 0;
   double deepest = 0;

@@ -59,7 +59,10 @@ inline void check_long_elastic_slab_run(std::int64_t collisions, std::int64_t re
   // collision, and the centre of mass then moves at P/N for good, so its displacement measures
   // the elapsed time without the engine's clock.
   v.colwise() += Vec3<double>(0.3, 0.2, 0);
-  EventDrivenEngine<Slab<>> engine(slab, start, v, {}, {.rebase_interval = rebase_interval});
+  EventDrivenEngine<Slab<>> engine({.geometry = slab,
+                                    .positions = start,
+                                    .velocities = v,
+                                    .options = {.rebase_interval = rebase_interval}});
   const double e0 = engine.kinetic_energy();
   const Vec3<double> p0 = summed_momentum(engine.velocities());
   const double speed = std::sqrt(2 * e0 / double(n));  // rms speed
@@ -99,7 +102,7 @@ inline void check_long_elastic_slab_run(std::int64_t collisions, std::int64_t re
   CHECK(std::abs(p_change.x()) <= momentum_bound);
   CHECK(std::abs(p_change.y()) <= momentum_bound);
 
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   CHECK_NOTHROW(engine.check_invariants());
 
   // Elapsed time from the centre of mass: Σ_i Δx_i = P_x t. Every update of a coordinate rounds

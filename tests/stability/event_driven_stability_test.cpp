@@ -67,13 +67,14 @@ TEMPLATE_TEST_CASE("three spheres meeting at one instant are all resolved",
   Matrix3X<double> v(3, 3);
   r << 3, 6, 9, 6, 6, 6, 6, 6, 6;
   v << 1, 0, -1, 0, 0, 0, 0, 0, 0;
-  EventDrivenEngine<PeriodicBox<>, TestType> engine(box, r, v);
+  EventDrivenEngine<PeriodicBox<>, TestType> engine(
+      {.geometry = box, .positions = r, .velocities = v});
   const double e0 = engine.kinetic_energy();
   engine.run_until(3.0);
   CHECK(engine.counts().collisions >= 2);
   CHECK_THAT(engine.kinetic_energy(), WithinRel(e0, 1e-14));
   CHECK_THAT(engine.momentum().norm(), WithinAbs(0.0, 1e-14));
-  CHECK(engine.max_overlap() < 1e-12);
+  CHECK(engine.largest_overlap() < 1e-12);
   engine.check_invariants();
 }
 
@@ -92,7 +93,8 @@ TEMPLATE_TEST_CASE("grazing collisions deflect by the exact angle", "[event_driv
     Matrix3X<double> v(3, 2);
     r << 2, 6, 6, 6 + b, 6, 6;
     v << 1, 0, 0, 0, 0, 0;
-    EventDrivenEngine<PeriodicBox<>, TestType> engine(box, r, v);
+    EventDrivenEngine<PeriodicBox<>, TestType> engine(
+        {.geometry = box, .positions = r, .velocities = v});
     engine.run_until(5.0);
     CAPTURE(b);
     const double expected = b < 1 ? std::sqrt(1 - b * b) : 0.0;
@@ -111,7 +113,7 @@ TEMPLATE_TEST_CASE("spheres touching each other or a plate at the start are hand
   Matrix3X<double> v(3, 3);
   r << 3, 4, 7, 5, 5, 5, 0.875, 0.875, 0.5;
   v << 1, -1, 0.2, 0, 0, 0.1, 0, 0, -1;
-  EventDrivenEngine<Slab<>, TestType> engine(slab, r, v);
+  EventDrivenEngine<Slab<>, TestType> engine({.geometry = slab, .positions = r, .velocities = v});
   engine.run_until(1e-9);
   CHECK(engine.counts().collisions == 1);
   CHECK(engine.counts().wall_collisions == 1);
@@ -119,7 +121,7 @@ TEMPLATE_TEST_CASE("spheres touching each other or a plate at the start are hand
   CHECK_THAT(engine.velocities()(0, 0), WithinULP(-1.0, 0));
   CHECK_THAT(engine.velocities()(2, 2), WithinULP(1.0, 0));
   engine.run_until(3.0);
-  CHECK(engine.max_overlap() < 1e-12);
+  CHECK(engine.largest_overlap() < 1e-12);
   engine.check_invariants();
 }
 
@@ -144,7 +146,7 @@ TEMPLATE_TEST_CASE("a cooling inelastic gas keeps advancing time with the TC mod
     last_energy = engine.kinetic_energy();
   }
   CHECK(engine.kinetic_energy() < 0.1 * e0);
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   CHECK(engine.counts().elastic_by_tc > 0);
 }
 
@@ -184,7 +186,7 @@ TEMPLATE_TEST_CASE("inelastic collapse at e = 0.3: the TC model keeps collision 
   REQUIRE(engine.counts().collisions == 200 * block);
   CHECK(engine.positions().allFinite());
   CHECK(engine.velocities().allFinite());
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   CHECK(engine.counts().elastic_by_tc > 0);
   CHECK_NOTHROW(engine.check_invariants());
 
@@ -214,7 +216,7 @@ TEMPLATE_TEST_CASE("a slab at 99 % of close packing runs without overlap, drift 
   const double e0 = engine.kinetic_energy();
   for (int b = 0; b < 10; ++b) {
     engine.run_collisions(collisions / 10);
-    CHECK(engine.max_overlap() < 1e-9);
+    CHECK(engine.largest_overlap() < 1e-9);
   }
   REQUIRE(engine.counts().collisions == collisions);
   CHECK_NOTHROW(engine.check_invariants());
@@ -289,7 +291,7 @@ TEST_CASE("a strongly inelastic layer settling under gravity keeps advancing tim
   run_within_budget(engine, until, 1.0, std::int64_t(10 * double(n) * until / tc));
   CHECK(granular_temperature(engine.velocities()).horizontal < 1e-3);  // settled
   CHECK(engine.counts().lifted > 0);
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
 }
 
 TEST_CASE("a dense, strongly inelastic layer on vibrated plates keeps advancing time",
@@ -307,6 +309,6 @@ TEST_CASE("a dense, strongly inelastic layer on vibrated plates keeps advancing 
   const double until = 5;  // periods
   run_within_budget(engine, until, 0.25, std::int64_t(10 * double(n) * until / tc));
   CHECK(engine.counts().wall_collisions > 0);
-  CHECK(engine.max_overlap() < 1e-9);
+  CHECK(engine.largest_overlap() < 1e-9);
   CHECK(engine.velocities().allFinite());
 }

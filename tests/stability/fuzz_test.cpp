@@ -13,9 +13,9 @@
 // diameters, or three list ranges), e and e_wall in (0, 1] with e = 1 and e ≈ 0.05 often, TC
 // durations (0 included), cell crossings or shell lists with random skins, the calendar queue
 // or the indexed heap, random clock-rebase intervals, and each forcing with each dissipation
-// as the runners compose them (examples/hard_scene.hpp). They run by single events, by
-// run_until and by run_collisions; after each part check_invariants() (inside the plates, in
-// the right cell or shell, no event in the past, no overlap), finite state and time
+// as the runners compose them (examples/runners/hard/hard_scene.hpp). They run by single
+// events, by run_until and by run_collisions; after each part check_invariants() (inside the
+// plates, in the right cell or shell, no event in the past, no overlap), finite state and time
 // non-decreasing; at the end the scene's conservation laws.
 //
 // Soft-sphere scenes (σ = m = 1): spinning or not, rough or smooth contacts set from (e, t_c),
@@ -50,6 +50,7 @@
 #include "granlayer/engine/time_stepped.hpp"
 #include "granlayer/forcing/gravity.hpp"
 #include "granlayer/forcing/hot_wall.hpp"
+#include "granlayer/forcing/make_forcing.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
 #include "granlayer/forcing/vibrated_plates.hpp"
 #include "granlayer/geometry/density.hpp"
@@ -283,17 +284,6 @@ struct HardFuzzPolicies : HardSpherePolicies {
   using dissipation = D;
 };
 
-template <class F>
-F make_forcing(const HardDraw& d) {
-  if constexpr (std::is_same_v<F, NoForcing>) {
-    return {};
-  } else if constexpr (std::is_same_v<F, HotWall>) {
-    return HotWall(d.kick);
-  } else {
-    return F(KickOptions{.kick = d.kick, .per_collision = d.kicks_per_collision});
-  }
-}
-
 // What a part of a run left, for the checks. These are plain functions: Catch2's assertions
 // in the templates would be compiled again for every composition.
 struct HardState {
@@ -367,10 +357,18 @@ void run_hard(const G& geometry, const HardDraw& d, const Matrix3X<double>& r,
               const Matrix3X<double>& v) {
   using F = typename Policies::forcing;
   using D = typename Policies::dissipation;
+  // The hot wall kicks at every plate collision and refuses another rate: it gets 1, whatever
+  // was drawn (the draw stays, so that the fuzz sequence does).
+  const double per_collision = std::is_same_v<F, HotWall> ? 1.0 : d.kicks_per_collision;
   EventDrivenEngine<G, Policies> engine(
-      geometry, r, v, {.restitution = d.e, .wall_restitution = d.e_wall},
-      {.tc_duration = d.tc, .rebase_interval = d.rebase_interval, .skin = d.skin},
-      make_forcing<F>(d), D{}, d.seed);
+      {.geometry = geometry,
+       .positions = r,
+       .velocities = v,
+       .collision = {.restitution = d.e, .wall_restitution = d.e_wall},
+       .options = {.tc_duration = d.tc, .rebase_interval = d.rebase_interval, .skin = d.skin},
+       .forcing = make_forcing<F>(KickOptions{.kick = d.kick, .per_collision = per_collision}),
+       .dissipation = D{},
+       .seed = d.seed});
   if (d.build_only) return;
   HardEnd end;
   end.e0 = engine.kinetic_energy();
@@ -706,12 +704,16 @@ void run_soft(const SoftDraw& d, const Slab<>& slab, const typename Policies::st
       return Probe{};
     }
   }();
-  Engine engine(store, slab, make_contacts<typename Policies::collision>(d),
-                {.steps_per_contact = d.steps_per_contact,
-                 .skin = d.skin,
-                 .near_margin = d.near_margin,
-                 .threads = d.threads},
-                plates, gravity, probe);
+  Engine engine({.geometry = slab,
+                 .particles = store,
+                 .collision = make_contacts<typename Policies::collision>(d),
+                 .options = {.steps_per_contact = d.steps_per_contact,
+                             .skin = d.skin,
+                             .near_margin = d.near_margin,
+                             .threads = d.threads},
+                 .plates = plates,
+                 .body_force = gravity,
+                 .probe = probe});
   if (d.build_only) return;
   SoftEnd end;
   end.e0 = soft_energy(engine);

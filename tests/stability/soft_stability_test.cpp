@@ -88,7 +88,10 @@ double stable_step(double omega, double rate) {
 template <class Policies, class Store, class Contact>
 bool refused_as_unstable(const Store& store, const Slab<>& slab, const Contact& law, double k) {
   try {
-    TimeSteppedEngine<Policies> engine(store, slab, law, {.steps_per_contact = k});
+    TimeSteppedEngine<Policies> engine({.geometry = slab,
+                                        .particles = store,
+                                        .collision = law,
+                                        .options = {.steps_per_contact = k}});
     return false;
   } catch (const ParameterError& error) {
     CHECK(error.parameter() == "steps_per_contact");
@@ -128,8 +131,10 @@ TEST_CASE("An elastic contact just under the stability limit keeps Verlet's shad
         rest;
     store.velocities().col(i) << 0, 0, top_speed * double(i + 1) / 16;
   }
-  TimeSteppedEngine<Resting<ChosenStep>> engine(store, square_slab(8), law,
-                                                {.steps_per_contact = 2.0});
+  TimeSteppedEngine<Resting<ChosenStep>> engine({.geometry = square_slab(8),
+                                                 .particles = store,
+                                                 .collision = law,
+                                                 .options = {.steps_per_contact = 2.0}});
   REQUIRE_THAT(engine.dt(), WithinRel(h, 1e-14));
   std::vector<double> start(16), top(16, 0.0), bottom(16, std::numeric_limits<double>::max()),
       shadow_drift(16, 0.0);
@@ -213,9 +218,11 @@ TEST_CASE("A contact near critical damping just under its stability limit decays
   store.positions().col(0) << 4 * sigma, 4 * sigma, rest + sink / 4;
   CHECK(refused_as_unstable<Resting<SmoothSpringDashpot<>>>(store, square_slab(8), law,
                                                             tc / (1.01 * limit)));
-  TimeSteppedEngine<Resting<SmoothSpringDashpot<>>> engine(store, square_slab(8), law,
-                                                           {.steps_per_contact =
-                                                                tc / (0.97 * limit)});
+  TimeSteppedEngine<Resting<SmoothSpringDashpot<>>> engine(
+      {.geometry = square_slab(8),
+       .particles = store,
+       .collision = law,
+       .options = {.steps_per_contact = tc / (0.97 * limit)}});
   REQUIRE_THAT(engine.dt(), WithinRel(0.97 * limit, 1e-12));
   const auto displacement = [&] { return engine.particles().positions()(2, 0) - rest; };
   double largest = 0;
@@ -250,8 +257,10 @@ TEST_CASE("Slip at a plate just under its stability limit decays as the scheme")
   store.positions().col(0) << 4 * sigma, 4 * sigma, 0.5 * sigma - g / law.plate.young;
   store.velocities().col(0) << 1e-3, 0, 0;
   CHECK(refused_as_unstable<RoughResting>(store, square_slab(8), law, tc / (1.01 * limit)));
-  TimeSteppedEngine<RoughResting> engine(store, square_slab(8), law,
-                                         {.steps_per_contact = tc / (0.97 * limit)});
+  TimeSteppedEngine<RoughResting> engine({.geometry = square_slab(8),
+                                          .particles = store,
+                                          .collision = law,
+                                          .options = {.steps_per_contact = tc / (0.97 * limit)}});
   const auto slip = [&] {
     return engine.particles().velocities()(0, 0) -
            0.5 * sigma * engine.particles().angular_velocities()(1, 0);
@@ -295,8 +304,10 @@ TEST_CASE("Slip between two spheres just under its stability limit decays at 7 �
   store.angular_velocities().col(0) << 0, 0, spin;
   store.angular_velocities().col(1) << 0, 0, spin;
   CHECK(refused_as_unstable<Free>(store, square_slab(8), law, tc / (1.01 * limit)));
-  TimeSteppedEngine<Free> engine(store, square_slab(8), law,
-                                 {.steps_per_contact = tc / (0.97 * limit)});
+  TimeSteppedEngine<Free> engine({.geometry = square_slab(8),
+                                  .particles = store,
+                                  .collision = law,
+                                  .options = {.steps_per_contact = tc / (0.97 * limit)}});
   const auto slip = [&] {
     const auto& r = engine.particles().positions();
     const auto& v = engine.particles().velocities();
@@ -359,7 +370,8 @@ TEST_CASE("A head-on impact at moderate speed records the analytic deepest overl
   // In all within (λh/4)(1 + 2γ t*) + (ωh)²/4 = 2.6e-3 relative.
   const auto law = SpringDashpot<>::paper();
   const double speed = speed_for(0.05);
-  TimeSteppedEngine<Free> engine(head_on(speed), square_slab(8), law);
+  TimeSteppedEngine<Free> engine(
+      {.geometry = square_slab(8), .particles = head_on(speed), .collision = law});
   engine.run_for(2 * law.contact_time());
   const OverlapRecord<double>& record = engine.largest_overlap();
   const Deepest exact = deepest_pair_overlap(law.sphere, speed);
@@ -378,7 +390,10 @@ TEST_CASE("A head-on impact at moderate speed records the analytic deepest overl
   // The error is discretisation: the three terms give −1.6e-3 to −1.1e-3 at t_c/50 and
   // −0.8e-3 to −0.7e-3 at t_c/100 (the lag halves, the others quarter), so halving dt keeps
   // the sign and scales the error by 0.43 to 0.73.
-  TimeSteppedEngine<Free> finer(head_on(speed), square_slab(8), law, {.steps_per_contact = 100});
+  TimeSteppedEngine<Free> finer({.geometry = square_slab(8),
+                                 .particles = head_on(speed),
+                                 .collision = law,
+                                 .options = {.steps_per_contact = 100}});
   finer.run_for(2 * law.contact_time());
   const double coarse_error = record.depth - exact.overlap / sigma;
   const double fine_error = finer.largest_overlap().depth - exact.overlap / sigma;
@@ -394,7 +409,8 @@ TEST_CASE("A head-on impact deeper than the overlap limit stops the run, naming 
   const double limit = TimeStepOptions<>{}.overlap_limit;
   const auto law = SpringDashpot<>::paper();
   const double speed = speed_for(0.2);
-  TimeSteppedEngine<Free> engine(head_on(speed), square_slab(8), law);
+  TimeSteppedEngine<Free> engine(
+      {.geometry = square_slab(8), .particles = head_on(speed), .collision = law});
   try {
     engine.run_for(2 * law.contact_time());
     FAIL("a 20 % overlap ran on");
@@ -413,7 +429,10 @@ TEST_CASE("A head-on impact deeper than the overlap limit stops the run, naming 
   CHECK(record.time < deepest_pair_overlap(law.sphere, speed).time);
   // With the limit raised the same impact runs, and its depth is the analytic one (tolerance
   // of the moderate impact: every term scales with δ_max).
-  TimeSteppedEngine<Free> allowed(head_on(speed), square_slab(8), law, {.overlap_limit = 0.3});
+  TimeSteppedEngine<Free> allowed({.geometry = square_slab(8),
+                                   .particles = head_on(speed),
+                                   .collision = law,
+                                   .options = {.overlap_limit = 0.3}});
   allowed.run_for(2 * law.contact_time());
   CHECK_THAT(allowed.largest_overlap().depth, WithinRel(0.2, 2.6e-3));
 }
@@ -428,7 +447,8 @@ TEST_CASE("A sphere driven deep into a plate stops the run, naming the sphere an
     store.positions().col(0) << 4 * sigma, 4 * sigma, plate == 0 ? 0.5 * sigma : 1.25 * sigma;
     store.velocities().col(0) << 0, 0, -up * 1.0;
     const auto smooth = SmoothSpringDashpot<>::paper();
-    TimeSteppedEngine<SmoothFree> engine(store, square_slab(8), smooth);
+    TimeSteppedEngine<SmoothFree> engine(
+        {.geometry = square_slab(8), .particles = store, .collision = smooth});
     CAPTURE(plate);
     try {
       engine.run_for(2 * law.contact_time());
@@ -469,8 +489,11 @@ TEST_CASE("A hot elastic gas keeps its energy, with an error bounded in time and
       }
       auto law = SpringDashpot<>::paper();
       law.sphere.damping = law.plate.damping = law.shear = law.plate_shear = 0;
-      TimeSteppedEngine<Free> engine(store, slab, law,
-                                     {.steps_per_contact = ks[level], .overlap_limit = 0.2});
+      TimeSteppedEngine<Free> engine(
+          {.geometry = slab,
+           .particles = store,
+           .collision = law,
+           .options = {.steps_per_contact = ks[level], .overlap_limit = 0.2}});
       const auto energy = [&] {
         return engine.kinetic_energy() + engine.pair_elastic_energy() +
                engine.plate_elastic_energy();
@@ -514,8 +537,11 @@ TEST_CASE("The deepest contact does not depend on the thread count") {
     RoughSphereStore<> store(150);
     store.positions() = lattice_placement(slab, 150, random);
     thermal_velocities(store.velocities(), 1e-4, random);
-    TimeSteppedEngine<> engine(store, slab, SpringDashpot<>::paper(), {.threads = threads},
-                               VibratedPlates<>::from_acceleration(3.0, 60.0, g));
+    TimeSteppedEngine<> engine({.geometry = slab,
+                                .particles = store,
+                                .collision = SpringDashpot<>::paper(),
+                                .options = {.threads = threads},
+                                .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, g)});
 #if defined(_OPENMP)
     REQUIRE(engine.threads() == threads);
 #endif
@@ -537,14 +563,17 @@ TEST_CASE("A starting state deeper than the overlap limit is refused as a parame
   RoughSphereStore<> store = head_on(0);
   store.positions()(0, 1) = 4.3 * sigma;  // 0.2 σ into sphere 0
   try {
-    TimeSteppedEngine<Free> engine(store, square_slab(8), SpringDashpot<>::paper());
+    TimeSteppedEngine<Free> engine(
+        {.geometry = square_slab(8), .particles = store, .collision = SpringDashpot<>::paper()});
     FAIL("a 20 % starting overlap was accepted");
   } catch (const ParameterError& error) {
     CHECK(error.parameter() == "positions");
     CHECK_THAT(std::string(error.what()), Contains("spheres 0 and 1 overlap by 0.2"));
   }
-  TimeSteppedEngine<Free> engine(store, square_slab(8), SpringDashpot<>::paper(),
-                                 {.overlap_limit = 0.25});
+  TimeSteppedEngine<Free> engine({.geometry = square_slab(8),
+                                  .particles = store,
+                                  .collision = SpringDashpot<>::paper(),
+                                  .options = {.overlap_limit = 0.25}});
   CHECK_THAT(engine.largest_overlap().depth, WithinRel(0.2, 1e-12));
 }
 
@@ -553,16 +582,20 @@ TEST_CASE("An overlap limit out of its range is refused by name") {
   for (const double bad : {0.0, -0.1, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
     CAPTURE(bad);
     try {
-      TimeSteppedEngine<Free> engine(store, square_slab(8), SpringDashpot<>::paper(),
-                                     {.overlap_limit = bad});
+      TimeSteppedEngine<Free> engine({.geometry = square_slab(8),
+                                      .particles = store,
+                                      .collision = SpringDashpot<>::paper(),
+                                      .options = {.overlap_limit = bad}});
       FAIL("accepted a bad overlap_limit");
     } catch (const ParameterError& error) {
       CHECK(error.parameter() == "overlap_limit");
       CHECK_THAT(std::string(error.what()), Contains("(0, 1]"));
     }
   }
-  CHECK_NOTHROW(TimeSteppedEngine<Free>(store, square_slab(8), SpringDashpot<>::paper(),
-                                        {.overlap_limit = 1.0}));
+  CHECK_NOTHROW(TimeSteppedEngine<Free>({.geometry = square_slab(8),
+                                         .particles = store,
+                                         .collision = SpringDashpot<>::paper(),
+                                         .options = {.overlap_limit = 1.0}}));
 }
 
 TEST_CASE("A sphere pushed through a plate stops the run with the time and the sphere") {
@@ -570,7 +603,8 @@ TEST_CASE("A sphere pushed through a plate stops the run with the time and the s
   store.positions().col(0) << 4 * sigma, 4 * sigma, 0.875 * sigma;
   store.velocities().col(0) << 0, 0, -1e3;  // far beyond what the soft plate can stop
   const auto smooth = SmoothSpringDashpot<>::paper();
-  TimeSteppedEngine<SmoothFree> engine(store, square_slab(8), smooth);
+  TimeSteppedEngine<SmoothFree> engine(
+      {.geometry = square_slab(8), .particles = store, .collision = smooth});
   try {
     engine.run(100);
     FAIL("the sphere went through the plate silently");
@@ -591,7 +625,10 @@ TEST_CASE("On several threads an escaping sphere is named by the user's number")
   const auto smooth = SmoothSpringDashpot<>::paper();
   for (const int threads : {1, 2}) {
     INFO("threads = " << threads);
-    TimeSteppedEngine<SmoothFree> engine(store, slab, smooth, {.threads = threads});
+    TimeSteppedEngine<SmoothFree> engine({.geometry = slab,
+                                          .particles = store,
+                                          .collision = smooth,
+                                          .options = {.threads = threads}});
     try {
       engine.run(100);
       FAIL("the sphere went through the plate silently");
@@ -622,7 +659,8 @@ TEST_CASE("A two-layer stack at rest under gravity stays at rest, with the stati
     store.positions().col(side * side + i) << x + 0.5 * sigma, y + 0.5 * sigma,
         0.5 * sigma + lift;
   }
-  TimeSteppedEngine<RoughResting> engine(store, square_slab(side), law);
+  TimeSteppedEngine<RoughResting> engine(
+      {.geometry = square_slab(side), .particles = store, .collision = law});
   // The slowest mode, the whole column of two on the plate spring (mass 2m, damping mγ_w),
   // decays at γ_w/4 = 50/s: in 0.7 s by e^{−35} = 6e-16, from the start's fall (δ_w = 2e-6 m)
   // to 1e-21 m, below the rounding of a position (2e-19 m).

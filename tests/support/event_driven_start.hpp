@@ -26,14 +26,20 @@ EventDrivenEngine<G, Policies> thermal_start(const G& g, Index n, std::uint64_t 
                                              EventDrivenOptions options = {},
                                              double temperature = 1.0,
                                              typename Policies::plates plates = {},
-                                             typename Policies::body_force gravity = {},
+                                             typename Policies::body_force body_force = {},
                                              typename Policies::probe probe = {}) {
   Random random(seed);
   const Matrix3X<double> r = lattice_placement(g, n, random);
   Matrix3X<double> v(3, n);
   thermal_velocities(v, temperature, random);
-  return EventDrivenEngine<G, Policies>(g, r, v, rule, options, {}, {}, 1, plates, gravity,
-                                        std::move(probe));
+  return EventDrivenEngine<G, Policies>({.geometry = g,
+                                         .positions = r,
+                                         .velocities = v,
+                                         .collision = rule,
+                                         .options = options,
+                                         .plates = plates,
+                                         .body_force = body_force,
+                                         .probe = std::move(probe)});
 }
 
 }  // namespace granlayer::testing

@@ -55,8 +55,13 @@ EventDrivenEngine<G, Policies> start(const G& geometry, Index n, double e,
   const Matrix3X<double> r = lattice_placement(geometry, n, random);
   Matrix3X<double> v(3, n);
   thermal_velocities(v, 1.0, random);
-  return EventDrivenEngine<G, Policies>(geometry, r, v, {.restitution = e, .wall_restitution = e},
-                                        {.tc_duration = e < 1 ? 1e-5 : 0.0}, forcing, {}, 11);
+  return EventDrivenEngine<G, Policies>({.geometry = geometry,
+                                         .positions = r,
+                                         .velocities = v,
+                                         .collision = {.restitution = e, .wall_restitution = e},
+                                         .options = {.tc_duration = e < 1 ? 1e-5 : 0.0},
+                                         .forcing = forcing,
+                                         .seed = 11});
 }
 
 // 2K collisions straight, against K, save, restore, K; and the saving run going on itself.
@@ -116,7 +121,8 @@ TEST_CASE("a restarted event-driven run continues bit for bit", "[checkpoint]") 
         "sink");
   }
   SECTION("hot wall with an owed kick, binary heap") {
-    check_restart_is_exact(start<HotWallHeap>(slab, 300, 0.9, HotWall(0.3)), "hotwall");
+    check_restart_is_exact(start<HotWallHeap>(slab, 300, 0.9, HotWall({.kick = 0.3})),
+                           "hotwall");
   }
   SECTION("periodic box, elastic") {
     const PeriodicBox<> box{.lx = 8, .ly = 8, .lz = 8};

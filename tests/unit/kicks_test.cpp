@@ -73,7 +73,7 @@ TEST_CASE("kicks per collision are given exactly, fractions carried over", "[kic
 
 TEST_CASE("the hot wall returns each kick to the next sphere at a plate", "[kicks]") {
   Recorder ctx(10);
-  HotWall wall(0.5);
+  HotWall wall({.kick = 0.5});
   Vec3<double> total = Vec3<double>::Zero();
   for (int hit = 0; hit < 1001; ++hit) {
     wall.after_wall_collision(ctx, hit % 10, hit % 2);
@@ -93,7 +93,8 @@ TEST_CASE("bad kick settings are refused naming the parameter", "[kicks][errors]
   names([] { GlobalKick(KickOptions{.kick = 0}); }, "kick");
   names([] { LocalKick(KickOptions{.kick = -1}); }, "kick");
   names([] { GlobalKick(KickOptions{.per_collision = 0}); }, "kicks_per_collision");
-  names([] { HotWall(0.0); }, "kick");
+  names([] { HotWall({.kick = 0.0}); }, "kick");
+  names([] { HotWall({.kick = 0.1, .per_collision = 2}); }, "kicks_per_collision");
   Recorder tiny(3);
   GlobalKick forcing;
   names([&] { forcing.begin(tiny); }, "n");

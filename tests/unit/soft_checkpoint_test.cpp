@@ -92,16 +92,20 @@ TEST_CASE("a restarted soft-sphere run continues bit for bit", "[checkpoint]") {
     RoughSphereStore<> store(100);
     store.positions() = lattice_placement(slab, 100, random);
     thermal_velocities(store.velocities(), 1e-4, random);
-    TimeSteppedEngine<Mapped> engine(store, slab, SpringDashpot<>::paper(), {},
-                                     VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
-                                     PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
+    TimeSteppedEngine<Mapped> engine(
+        {.geometry = slab,
+         .particles = store,
+         .collision = SpringDashpot<>::paper(),
+         .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80),
+         .probe = PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma))});
     check_restart_is_exact(engine, "vibrated");
   }
   SECTION("smooth spheres, still plates, no gravity, plate work totals") {
     SoftSphereStore<> store(100);
     store.positions() = lattice_placement(slab, 100, random);
     thermal_velocities(store.velocities(), 1e-2, random);
-    TimeSteppedEngine<SmoothTotals> engine(store, slab, SmoothSpringDashpot<>::paper());
+    TimeSteppedEngine<SmoothTotals> engine(
+        {.geometry = slab, .particles = store, .collision = SmoothSpringDashpot<>::paper()});
     check_restart_is_exact(engine, "smooth");
   }
   SECTION("vibrated rough spheres with an energy map, on two threads") {
@@ -110,9 +114,13 @@ TEST_CASE("a restarted soft-sphere run continues bit for bit", "[checkpoint]") {
     RoughSphereStore<> store(100);
     store.positions() = lattice_placement(slab, 100, random);
     thermal_velocities(store.velocities(), 1e-4, random);
-    TimeSteppedEngine<Mapped> engine(store, slab, SpringDashpot<>::paper(), {.threads = 2},
-                                     VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
-                                     PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
+    TimeSteppedEngine<Mapped> engine(
+        {.geometry = slab,
+         .particles = store,
+         .collision = SpringDashpot<>::paper(),
+         .options = {.threads = 2},
+         .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80),
+         .probe = PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma))});
     check_restart_is_exact(engine, "vibrated_two_threads");
   }
   // 200 spheres (ρ = 0.79): the lattice start lists neighbours for the local kicks.
@@ -125,21 +133,30 @@ TEST_CASE("a restarted soft-sphere run continues bit for bit", "[checkpoint]") {
   const TimedKickOptions kicks{.kick = 0.01, .rate = 600};
   SECTION("smooth spheres with global kicks and plate work totals") {
     TimeSteppedEngine<KickedTotals<GlobalKick>> engine(
-        kicked_store(SoftSphereStore<>(200)), slab, SmoothSpringDashpot<>::paper(),
-        {}, {}, {}, {}, TimedKicks<GlobalKick>(kicks), 9);
+        {.geometry = slab,
+         .particles = kicked_store(SoftSphereStore<>(200)),
+         .collision = SmoothSpringDashpot<>::paper(),
+         .forcing = TimedKicks<GlobalKick>(kicks),
+         .seed = 9});
     check_restart_is_exact(engine, "global_kicks");
   }
   SECTION("smooth spheres with local kicks and plate work totals") {
     TimeSteppedEngine<KickedTotals<LocalKick>> engine(
-        kicked_store(SoftSphereStore<>(200)), slab, SmoothSpringDashpot<>::paper(),
-        {}, {}, {}, {}, TimedKicks<LocalKick>(kicks), 9);
+        {.geometry = slab,
+         .particles = kicked_store(SoftSphereStore<>(200)),
+         .collision = SmoothSpringDashpot<>::paper(),
+         .forcing = TimedKicks<LocalKick>(kicks),
+         .seed = 9});
     check_restart_is_exact(engine, "local_kicks");
   }
   SECTION("vibrated rough spheres with gravity and local kicks") {
     TimeSteppedEngine<KickedPaper> engine(
-        kicked_store(RoughSphereStore<>(200)), slab, SpringDashpot<>::paper(), {},
-        VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {}, {},
-        TimedKicks<LocalKick>(kicks), 9);
+        {.geometry = slab,
+         .particles = kicked_store(RoughSphereStore<>(200)),
+         .collision = SpringDashpot<>::paper(),
+         .forcing = TimedKicks<LocalKick>(kicks),
+         .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80),
+         .seed = 9});
     check_restart_is_exact(engine, "vibrated_kicks");
   }
 }
@@ -153,10 +170,12 @@ TEST_CASE("a restarted run with shares by speed agrees with the straight one to 
   store.positions() = lattice_placement(slab, 100, random);
   thermal_velocities(store.velocities(), 1e-4, random);
   using Engine = TimeSteppedEngine<Mapped>;
-  Engine straight(store, slab, SpringDashpot<>::paper(),
-                  {.threads = 2, .thread_shares = ThreadShares::by_speed},
-                  VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
-                  PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
+  Engine straight({.geometry = slab,
+                   .particles = store,
+                   .collision = SpringDashpot<>::paper(),
+                   .options = {.threads = 2, .thread_shares = ThreadShares::by_speed},
+                   .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80),
+                   .probe = PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma))});
   constexpr Index half = 1234;
   Engine interrupted = straight;
   straight.run(half);
@@ -185,8 +204,11 @@ TEST_CASE("the same seed gives the same kicks, another seed others", "[checkpoin
   store.positions() = lattice_placement(slab, 200, random);
   const auto run = [&](std::uint64_t seed) {
     TimeSteppedEngine<KickedTotals<GlobalKick>> engine(
-        store, slab, SmoothSpringDashpot<>::paper(), {}, {}, {}, {},
-        TimedKicks<GlobalKick>(TimedKickOptions{.kick = 0.01, .rate = 600}), seed);
+        {.geometry = slab,
+         .particles = store,
+         .collision = SmoothSpringDashpot<>::paper(),
+         .forcing = TimedKicks<GlobalKick>(TimedKickOptions{.kick = 0.01, .rate = 600}),
+         .seed = seed});
     engine.run(200);
     return engine;
   };
@@ -198,9 +220,12 @@ TEST_CASE("a soft-sphere checkpoint is not read as another composition", "[check
   Random random(5);
   RoughSphereStore<> store(50);
   store.positions() = lattice_placement(slab, 50, random);
-  TimeSteppedEngine<Mapped> engine(store, slab, SpringDashpot<>::paper(), {},
-                                   VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80), {},
-                                   PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma)));
+  TimeSteppedEngine<Mapped> engine(
+      {.geometry = slab,
+       .particles = store,
+       .collision = SpringDashpot<>::paper(),
+       .plates = VibratedPlates<>::from_acceleration(3.0, 60.0, 9.80),
+       .probe = PlateWorkMap<>(XYBins<>(slab.lx, slab.ly, 0.5 * sigma))});
   const auto file = scratch_file("soft_kind");
   save_checkpoint(file, engine);
   CHECK_THROWS_WITH(load_checkpoint<TimeSteppedEngine<SoftSpherePolicies<>>>(file),

@@ -47,6 +47,7 @@
 #include <granlayer/dissipation/global_sink.hpp>
 #include <granlayer/engine/event_driven.hpp>
 #include <granlayer/forcing/hot_wall.hpp>
+#include <granlayer/forcing/make_forcing.hpp>
 #include <granlayer/forcing/random_kicks.hpp>
 #include <granlayer/geometry/density.hpp>
 #include <granlayer/init/lattice_placement.hpp>
@@ -258,15 +259,9 @@ inline double kick_size(const HardScene& scene) {
   return scene.dissipation == "global-sink" ? kick * std::sqrt(2.0) : kick;
 }
 
-template <class Forcing>
-Forcing make_forcing(const HardScene& scene) {
-  if constexpr (std::is_same_v<Forcing, HotWall>) {
-    return HotWall(kick_size(scene));
-  } else if constexpr (std::is_same_v<Forcing, NoForcing>) {
-    return {};
-  } else {
-    return Forcing(KickOptions{.kick = kick_size(scene), .per_collision = scene.kicks_per_collision});
-  }
+// What every event-driven forcing is made from (forcing/make_forcing.hpp).
+inline KickOptions kick_options(const HardScene& scene) {
+  return {.kick = kick_size(scene), .per_collision = scene.kicks_per_collision};
 }
 
 inline long collision_count(long given, double per_sphere, Index n) {
@@ -326,13 +321,24 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
                                           .wall_restitution = scene.wall_restitution()};
     const EventDrivenOptions options{.tc_duration = scene.tc, .skin = scene.skin};
     if constexpr (vibrated) {
-      engine.emplace(geometry, r, v, collision, options, NoForcing{}, InelasticCollisions{},
-                     scene.seed, scene.plates_in_diameters(),
-                     Gravity<double>{.acceleration = scene.gravity_in_diameters()},
-                     PlateWorkMap<double>(XYBins<double>(geometry.lx, geometry.ly, *scene.bin)));
+      engine.emplace(typename Engine::Setup{
+          .geometry = geometry,
+          .positions = r,
+          .velocities = v,
+          .collision = collision,
+          .options = options,
+          .plates = scene.plates_in_diameters(),
+          .body_force = {.acceleration = scene.gravity_in_diameters()},
+          .probe = PlateWorkMap<double>(XYBins<double>(geometry.lx, geometry.ly, *scene.bin)),
+          .seed = scene.seed});
     } else {
-      engine.emplace(geometry, r, v, collision, options, make_forcing<Forcing>(scene),
-                     typename Policies::dissipation{}, scene.seed);
+      engine.emplace(typename Engine::Setup{.geometry = geometry,
+                                            .positions = r,
+                                            .velocities = v,
+                                            .collision = collision,
+                                            .options = options,
+                                            .forcing = make_forcing<Forcing>(kick_options(scene)),
+                                            .seed = scene.seed});
     }
   }
 
@@ -509,7 +515,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   out.counts = engine->counts();
   out.sim_time = engine->time();
   out.energy_drift = m.measuring ? engine->kinetic_energy() / m.e0 - 1 : 0;
-  out.max_overlap = engine->max_overlap();
+  out.max_overlap = engine->largest_overlap();
   out.temperature = granular_temperature(engine->velocities());
   out.pressure_lateral = m.lateral.mean();
   out.pressure_lateral_error = m.lateral.standard_error();

@@ -70,6 +70,7 @@
 #include <granlayer/core/random.hpp>
 #include <granlayer/engine/time_stepped.hpp>
 #include <granlayer/forcing/gravity.hpp>
+#include <granlayer/forcing/make_forcing.hpp>
 #include <granlayer/forcing/random_kicks.hpp>
 #include <granlayer/forcing/timed_kicks.hpp>
 #include <granlayer/forcing/vibrated_plates.hpp>
@@ -367,15 +368,6 @@ Plates make_plates(const Scene& scene, const Setup& setup) {
   }
 }
 
-template <class Forcing>
-Forcing make_forcing(const Setup& setup) {
-  if constexpr (std::is_same_v<Forcing, NoForcing>) {
-    return {};
-  } else {
-    return Forcing(setup.kicks);
-  }
-}
-
 template <class Probe>
 Probe make_probe(const Scene& scene, const Setup& setup) {
   if constexpr (std::is_same_v<Probe, PlateWorkMap<>>) {
@@ -452,17 +444,21 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     RoughSphereStore<> store(n);
     store.positions() = lattice_placement(setup.slab, n, random);
     thermal_velocities(store.velocities(), initial_temperature, random);
-    engine.emplace(
-        std::move(store), setup.slab, setup.contacts,
-        TimeStepOptions<>{.steps_per_contact = scene.steps_per_contact, .skin = scene.skin,
-                          .threads = scene.threads,
-                          .thread_shares = scene.thread_shares == "by-speed"
-                                               ? ThreadShares::by_speed
-                                               : ThreadShares::equal,
-                          .overlap_limit = scene.overlap_limit},
-        make_plates<typename Policies::plates>(scene, setup),
-        make_gravity<typename Policies::body_force>(scene), make_probe<Probe>(scene, setup),
-        make_forcing<typename Policies::forcing>(setup), scene.seed);
+    engine.emplace(typename Engine::Setup{
+        .geometry = setup.slab,
+        .particles = std::move(store),
+        .collision = setup.contacts,
+        .options = {.steps_per_contact = scene.steps_per_contact,
+                    .skin = scene.skin,
+                    .threads = scene.threads,
+                    .thread_shares = scene.thread_shares == "by-speed" ? ThreadShares::by_speed
+                                                                       : ThreadShares::equal,
+                    .overlap_limit = scene.overlap_limit},
+        .forcing = make_forcing<typename Policies::forcing>(setup.kicks),
+        .plates = make_plates<typename Policies::plates>(scene, setup),
+        .body_force = make_gravity<typename Policies::body_force>(scene),
+        .probe = make_probe<Probe>(scene, setup),
+        .seed = scene.seed});
   }
   // Settling and averaging go in chunks of one snapshot interval, whether a checkpoint is
   // written or not: a run that writes checkpoints ends as one that does not.
@@ -536,7 +532,7 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     a.settle_steps = engine->steps();
     a.settle_overlap = engine->largest_overlap().depth;
     if constexpr (Engine::driven) a.kicks_before = engine->forcing().kicks();
-    engine->reset_energy_accounts();
+    engine->start_measurement();
     const Index window = Index(std::ceil(scene.time / engine->dt() - 1e-9));
     plan_window(a, window, scene.time, scene.sample_every);
     if constexpr (mapping) a.fields.emplace(engine->probe().bins());

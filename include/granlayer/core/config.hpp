@@ -26,4 +26,13 @@ inline void prefetch(const void* address) noexcept {
 #endif
 }
 
+/// The same, for a line about to be written: the core asks for it in a state it can write.
+inline void prefetch_for_write(const void* address) noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(address, 1);
+#else
+  (void)address;
+#endif
+}
+
 }  // namespace granlayer::detail

@@ -63,6 +63,7 @@
 #include "granlayer/dissipation/concepts.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 #include "granlayer/engine/cell_crossing.hpp"
+#include "granlayer/engine/event_driven_setup.hpp"
 #include "granlayer/engine/contact_batch.hpp"
 #include "granlayer/engine/event_queue.hpp"
 #include "granlayer/engine/free_flight.hpp"
@@ -79,59 +80,6 @@
 #include "granlayer/observe/energy_input.hpp"
 
 namespace granlayer {
-
-/// Settings of the event-driven engine that are not physics.
-struct EventDrivenOptions {
-  /// TC model duration (engine time units, >= 0; 0 switches it off): a collision within this
-  /// time of either sphere's previous collision is elastic. With gravity or moving plates it
-  /// is also the shortest hop of a sphere resting on a plate, and must be > 0.
-  double tc_duration = 0;
-  /// Events between clock rebases, >= 1.
-  std::int64_t rebase_interval = std::int64_t(1) << 22;
-  /// Skin of the shell neighbour lists, in diameters (ShellLists only; see ShellListOptions).
-  double skin = 0.3;
-  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
-  template <class Archive>
-  void visit_state(Archive& archive) {
-    archive(tc_duration, rebase_interval, skin);
-  }
-};
-
-/// The policies of an event-driven scene. Derive and override only what differs:
-/// `struct Measured : HardSpherePolicies { using observer = CollisionalPressure; };`
-/// The defaults are the fastest measured at the paper's densities (docs/performance.md):
-/// shell lists win from ρ ≈ 0.4 on (cell lists in dilute gases), the calendar queue beats the
-/// heap.
-struct HardSpherePolicies {
-  using collision = HardSphereCollision<double>;  ///< an ImpulsiveCollision
-  using neighbors = ShellLists;             ///< ShellLists or CellCrossing
-  using forcing = NoForcing;                ///< an EventForcing
-  using dissipation = InelasticCollisions;  ///< a DissipationPolicy
-  using observer = NoObserver;              ///< told of every velocity change
-  using queue = DefaultEventQueue;          ///< a ParticleEventQueue (CalendarQueue)
-  using plates = StillPlates<double>;       ///< StillPlates or VibratedPlates (slab only)
-  using body_force = NoGravity;             ///< NoGravity or Gravity<double> (slab only)
-  using probe = NoEnergyProbe;              ///< NoEnergyProbe, PlateWorkTotals or PlateWorkMap
-};
-
-/// What happened in a run so far.
-struct EventCounts {
-  std::int64_t collisions = 0;       ///< sphere–sphere collisions
-  std::int64_t wall_collisions = 0;  ///< sphere–plate collisions
-  std::int64_t cell_crossings = 0;   ///< neighbour-region exits (cells or shells)
-  std::int64_t stale = 0;            ///< predictions found out of date when due
-  std::int64_t elastic_by_tc = 0;    ///< collisions made elastic by the TC model
-  std::int64_t lifted = 0;           ///< plate collisions sent off by the resting rule
-  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
-  template <class Archive>
-  void visit_state(Archive& archive) {
-    archive(collisions, wall_collisions, cell_crossings, stale, elastic_by_tc, lifted);
-  }
-  /// Every event taken from the queue.
-  [[nodiscard]] std::int64_t events() const {
-    return collisions + wall_collisions + cell_crossings + stale;
-  }
-};
 
 /// Smooth hard spheres of unit mass in `G` (Slab or PeriodicBox, double precision), composed
 /// from `Policies` (see HardSpherePolicies): the neighbour scheme, forcing, dissipation, an
@@ -179,23 +127,25 @@ class EventDrivenEngine {
   static constexpr bool keeps_energy_accounts =
       !std::is_same_v<Forcing, NoForcing> || curved_plate_times;
 
-  /// Starts from `positions` and `velocities` (3 × N each; positions must not overlap) at time 0.
-  /// Throws ParameterError for invalid parameters, sizes or a box under three diameters.
-  EventDrivenEngine(const G& geometry, const Matrix3X<double>& positions,
-                    const Matrix3X<double>& velocities, Collision collision = {},
-                    EventDrivenOptions options = {}, Forcing forcing = {},
-                    Dissipation dissipation = {}, std::uint64_t seed = 1, Plates plates = {},
-                    BodyForce gravity = {}, Probe probe = {})
-      : geometry_(geometry),
-        collision_(collision),
-        options_(options),
-        forcing_(forcing),
-        dissipation_(dissipation),
-        plates_(plates),
-        gravity_(gravity),
-        probe_(std::move(probe)),
-        random_(seed),
-        queue_(positions.cols()) {
+  /// Everything the engine starts from, by name (engine/event_driven_setup.hpp).
+  using Setup = EventDrivenSetup<G, Policies>;
+
+  /// Starts from the set-up's positions and velocities (3 × N each; positions must not
+  /// overlap) at time 0. Throws ParameterError for invalid parameters, sizes or a box under
+  /// three diameters.
+  explicit EventDrivenEngine(Setup setup)
+      : geometry_(setup.geometry),
+        collision_(setup.collision),
+        options_(setup.options),
+        forcing_(std::move(setup.forcing)),
+        dissipation_(std::move(setup.dissipation)),
+        plates_(setup.plates),
+        gravity_(setup.body_force),
+        probe_(std::move(setup.probe)),
+        random_(setup.seed),
+        queue_(setup.positions.cols()) {
+    const Matrix3X<double>& positions = setup.positions;
+    const Matrix3X<double>& velocities = setup.velocities;
     geometry_.validate();
     collision_.validate();
     plates_.validate();
@@ -252,7 +202,7 @@ class EventDrivenEngine {
     }
     if constexpr (requires { neighbors_.finish_insertion(); }) neighbors_.finish_insertion();
     // Overlapping spheres have no hard-sphere dynamics: refuse them rather than run garbage.
-    const double overlap = max_overlap();
+    const double overlap = largest_overlap();
     if (overlap > 1e-9 * geometry_.diameter) {
       throw ParameterError("positions", "granlayer: the starting positions overlap by " +
                                             detail::format_value(overlap) +
@@ -484,8 +434,9 @@ class EventDrivenEngine {
     }
   }
 
-  /// Largest overlap σ − |r_ij| over all pairs now (0 if none), in length units.
-  [[nodiscard]] double max_overlap() const {
+  /// Largest overlap σ − |r_ij| over all pairs now (0 if none), in length units: hard spheres
+  /// overlap only by rounding, so this checks the state, O(N).
+  [[nodiscard]] double largest_overlap() const {
     const Matrix3X<double> p = positions();
     CellGrid<double> grid(geometry_, geometry_.diameter);
     grid.rebuild(p);
@@ -516,7 +467,7 @@ class EventDrivenEngine {
         fail("sphere " + std::to_string(user_of_slot_[std::size_t(i)]) + " has an event in the past");
       }
     }
-    const double overlap = max_overlap();
+    const double overlap = largest_overlap();
     if (overlap > tolerance) fail("spheres overlap by " + detail::format_value(overlap));
   }
 
@@ -892,8 +843,8 @@ class EventDrivenEngine {
     lid.c1 = -vz;
     lid.c2 = g;
     const double to_bottom =
-        plate_contact::detail::earliest_contact(bottom, horizon, sin_phase, cos_phase);
-    const double to_lid = plate_contact::detail::earliest_contact(
+        plate_contact::earliest_contact(bottom, horizon, sin_phase, cos_phase);
+    const double to_lid = plate_contact::earliest_contact(
         lid, std::min(horizon, to_bottom), sin_phase, cos_phase);
     plate = to_lid < to_bottom ? 1 : 0;
     return std::min(to_bottom, to_lid);

@@ -143,10 +143,8 @@ inline double search_end(const GapFunction& f, double lower_c0, double upper_c0)
 ///    no approach speed, and its resting rule lifts it off (engine/event_driven.hpp).
 inline double earliest_contact(const GapFunction& f, double horizon = never);
 
-namespace detail {
-
-// earliest_contact with sin φ and cos φ given: a caller asking about both plates at one phase
-// computes them once.
+/// earliest_contact with sin φ and cos φ of the gap function's phase given: a caller asking
+/// about both plates at one phase computes them once.
 inline double earliest_contact(const GapFunction& f, double horizon, double sin_phase,
                                double cos_phase) {
   if (f.c0 <= 0) {
@@ -161,7 +159,7 @@ inline double earliest_contact(const GapFunction& f, double horizon, double sin_
     // Taylor's bound on the plate term, q [sin(ωt + φ) − sin φ] >= q ω cos φ t − |q| ω² t²/2,
     // bounds f from below by a quadratic: a gap it keeps open until the horizon is settled
     // without the search.
-    const QuadraticRoots bound = quadratic_roots(
+    const detail::QuadraticRoots bound = detail::quadratic_roots(
         f.c0, f.c1 + f.q * f.omega * cos_phase, f.c2 - amplitude * f.omega * f.omega);
     double closes = never;
     for (const double r : {bound.lo, bound.hi}) {
@@ -177,14 +175,14 @@ inline double earliest_contact(const GapFunction& f, double horizon, double sin_
   // No root before the lower envelope first reaches 0.
   double from = 0;
   if (f.c0 > 0 && lower_c0 > 0) {
-    const QuadraticRoots roots = quadratic_roots(lower_c0, f.c1, f.c2);
+    const detail::QuadraticRoots roots = detail::quadratic_roots(lower_c0, f.c1, f.c2);
     from = never;
     for (const double r : {roots.lo, roots.hi}) {
       if (r >= 0 && r < from) from = r;
     }
     if (roots.count == 0) return never;
   }
-  const double until = std::min(horizon, search_end(f, lower_c0, upper_c0));
+  const double until = std::min(horizon, detail::search_end(f, lower_c0, upper_c0));
   if (!(from < until)) return never;
 
   // Times where f'' changes sign, as phases θ = ωt + φ: asin(s) and π − asin(s) (mod 2π).
@@ -225,7 +223,7 @@ inline double earliest_contact(const GapFunction& f, double horizon, double sin_
     if (fa <= 0) return a;
     if (fb > 0) return never;
     // First guess where the chord crosses zero.
-    return monotone_root(gap_and_rate, a, b, true, a + (b - a) * fa / (fa - fb));
+    return detail::monotone_root(gap_and_rate, a, b, true, a + (b - a) * fa / (fa - fb));
   };
 
   double a = from;
@@ -235,7 +233,7 @@ inline double earliest_contact(const GapFunction& f, double horizon, double sin_
     const Point pb = at(b);
     // f' is monotone on [a, b]: a sign change splits it into a rising and a falling piece.
     if (pa.rate != 0 && pb.rate != 0 && (pa.rate < 0) != (pb.rate < 0)) {
-      const double m = monotone_root(rate_and_curvature, a, b, pa.rate > 0,
+      const double m = detail::monotone_root(rate_and_curvature, a, b, pa.rate > 0,
                                              a + (b - a) * pa.rate / (pa.rate - pb.rate));
       const double fm = at(m).value;
       const double first = root_in(a, pa.value, m, fm, pa.rate);
@@ -252,10 +250,8 @@ inline double earliest_contact(const GapFunction& f, double horizon, double sin_
   return never;
 }
 
-}  // namespace detail
-
 inline double earliest_contact(const GapFunction& f, double horizon) {
-  return detail::earliest_contact(f, horizon, std::sin(f.phase), std::cos(f.phase));
+  return earliest_contact(f, horizon, std::sin(f.phase), std::cos(f.phase));
 }
 
 }  // namespace granlayer::plate_contact

@@ -58,6 +58,7 @@
 #include "granlayer/engine/detail/boxed.hpp"
 #include "granlayer/engine/detail/spatial_shares.hpp"
 #include "granlayer/engine/detail/spin_barrier.hpp"
+#include "granlayer/engine/time_stepped_setup.hpp"
 #include "granlayer/forcing/detail/list_partners.hpp"
 #include "granlayer/forcing/gravity.hpp"
 #include "granlayer/forcing/none.hpp"
@@ -70,135 +71,6 @@
 #include "granlayer/store/particle_store.hpp"
 
 namespace granlayer {
-
-/// How the threads of a time-stepped engine share the layer (TimeStepOptions::thread_shares).
-enum class ThreadShares : std::uint8_t {
-  /// Bands of about as many spheres each. The same thread count gives the same numbers, bit for
-  /// bit, run after run, and a run restarted from a checkpoint goes on as if never stopped.
-  equal,
-  /// Bands sized anew at every Verlet rebuild by how fast each thread got through its own
-  /// since the last: a faster core gets more spheres (hybrid processors, virtual machines
-  /// whose cores run at unequal speeds). Results agree with `equal` to rounding, but where
-  /// the bands end, hence the order of the sums at their edges, follows the timing: runs are
-  /// not repeatable bit for bit, restarts included.
-  by_speed,
-};
-
-/// Time step and neighbour-list settings.
-template <class S = double>
-struct TimeStepOptions {
-  /// k in dt = t_c / k, with t_c the shorter binary contact time; >= 2. The default 50 is the
-  /// paper's resolution; docs/accuracy.md shows what other values cost and give.
-  S steps_per_contact = S(50);
-  /// Verlet skin in units of the sphere diameter, [0, 2]: the list built from cells holds the
-  /// pairs closer than (1 + skin) σ.
-  S skin = S(0.3);
-  /// Margin of the near list in diameters, [0, skin]: the pairs of the Verlet list closer than
-  /// (1 + near_margin) σ, refreshed from it whenever a sphere has moved half the margin. The
-  /// contact search scans only these. 0 or >= skin turns the near list off.
-  S near_margin = S(0.05);
-  /// Threads that share the work (1 unless built with OpenMP), >= 1. With more than one, each
-  /// owns a band of the layer and the spheres in it, renumbered at every rebuild of the
-  /// Verlet list (engine/detail/spatial_shares.hpp); what the engine shows stays in the
-  /// user's order.
-  int threads = 1;
-  /// How several threads share the layer: equal bands (the default) or bands sized by each
-  /// thread's measured speed (see ThreadShares). Ignored on one thread.
-  ThreadShares thread_shares = ThreadShares::equal;
-  /// Deepest overlap allowed, in diameters, (0, 1]. The linear spring is a law for small
-  /// overlaps: a contact deeper than this stops the run with a RuntimeError naming it. The
-  /// paper's vibrated layer reaches 0.08, at the rising bottom plate (docs/accuracy.md): the
-  /// default leaves it a margin of 1.8.
-  S overlap_limit = S(0.15);
-
-  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
-  template <class Archive>
-  void visit_state(Archive& archive) {
-    archive(steps_per_contact, skin, near_margin, threads, thread_shares, overlap_limit);
-  }
-};
-
-/// The deepest contact an engine has seen (TimeSteppedEngine::largest_overlap).
-template <class S>
-struct OverlapRecord {
-  S depth = S(0);     ///< Overlap in diameters: σ − |r_ij| between spheres, the sphere's reach
-                      ///< past the plate's surface at a plate; 0 until a contact is seen.
-  S time = S(0);      ///< When (time units).
-  Index sphere = -1;  ///< The sphere; of a pair, the lower index. −1 until a contact is seen.
-  Index other = -1;   ///< The other sphere of a pair; −1 for a plate contact.
-  int plate = -1;     ///< The plate, 0 bottom and 1 lid; −1 for a pair.
-
-  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
-  template <class Archive>
-  void visit_state(Archive& archive) {
-    archive(depth, time, sphere, other, plate);
-  }
-};
-
-/// Energy bookkeeping per unit sphere mass (length²/time²), kept when the probe is active.
-template <class S>
-struct SoftEnergyAccounts {
-  S plate_work[2] = {S(0), S(0)};  ///< Σ (F·v + τ·ω) dt of plate 0 (bottom) and 1 (lid).
-  S drive_work = S(0);             ///< Σ F·v_plate dt: what the plates' motion supplied.
-  S dissipated_pair_normal = S(0);
-  S dissipated_pair_tangential = S(0);
-  S dissipated_plate_normal = S(0);
-  S dissipated_plate_tangential = S(0);
-  S elapsed = S(0);  ///< Simulated time these sums cover (since the last reset).
-
-  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
-  template <class Archive>
-  void visit_state(Archive& archive) {
-    archive(plate_work, drive_work, dissipated_pair_normal, dissipated_pair_tangential,
-            dissipated_plate_normal, dissipated_plate_tangential, elapsed);
-  }
-};
-
-/// The same, for a scene with a forcing: what its kicks put in besides.
-template <class S>
-struct KickedSoftEnergyAccounts : SoftEnergyAccounts<S> {
-  /// Σ (Δv·v + |Δv|²/2) over the kicked spheres: what the pair kicks put in (file comment).
-  S injected_by_kicks = S(0);
-
-  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
-  template <class Archive>
-  void visit_state(Archive& archive) {
-    SoftEnergyAccounts<S>::visit_state(archive);
-    archive(injected_by_kicks);
-  }
-};
-
-namespace detail {
-struct NoAccounts {};
-/// In place of a random generator when nothing draws from one.
-struct NoRandom {};
-/// A policy set's `forcing`; NoForcing for one that names none (written before the slot was).
-template <class Policies>
-struct forcing_of {
-  using type = NoForcing;
-};
-template <class Policies>
-  requires requires { typename Policies::forcing; }
-struct forcing_of<Policies> {
-  using type = typename Policies::forcing;
-};
-}  // namespace detail
-
-/// The parts of a time-stepped scene. The defaults are the paper's vibrated layer: rough
-/// rotating spheres, plates vibrated sinusoidally, gravity, no energy probe, no forcing beyond
-/// the plates. A scene changes only what differs:
-/// `struct Probed : SoftSpherePolicies<> { using probe = PlateWorkMap<>; };`.
-template <class S = double>
-struct SoftSpherePolicies {
-  using store = RoughSphereStore<S>;  ///< RoughSphereStore (spin) or SoftSphereStore (none)
-  using collision = SpringDashpot<S>;  ///< a ContactForceModel: SpringDashpot, SmoothSpringDashpot
-  using plates = VibratedPlates<S>;   ///< VibratedPlates or StillPlates
-  using body_force = Gravity<S>;      ///< Gravity or NoGravity
-  using probe = NoEnergyProbe;        ///< NoEnergyProbe, PlateWorkTotals or PlateWorkMap
-  /// NoForcing, TimedKicks<GlobalKick> or TimedKicks<LocalKick>: kicks applied once per step
-  /// (see the file comment). A forcing with local kicks draws partners from the Verlet list.
-  using forcing = NoForcing;
-};
 
 /// Soft spheres between two plates, composed from `Policies` (see SoftSpherePolicies); the file
 /// comment describes the step.
@@ -242,16 +114,19 @@ class TimeSteppedEngine {
   static_assert(!rotates || shears,
                 "TimeSteppedEngine: smooth contacts exert no torque; use a store without spin");
 
-  /// Sets up the scene and computes the forces of the starting state. `seed` seeds the
-  /// forcing's random generator (a scene without a forcing has none and ignores it). Throws
+  /// Everything the engine starts from, by name (engine/time_stepped_setup.hpp).
+  using Setup = TimeSteppedSetup<Policies>;
+
+  /// Sets up the scene and computes the forces of the starting state. The set-up's `seed` seeds
+  /// the forcing's random generator (a scene without a forcing has none and ignores it). Throws
   /// ParameterError for a parameter out of range (a time step above the stability limit and a
   /// kick rate above one pair kick per sphere and step included), for a sphere outside the
   /// plates and for a contact deeper than `options.overlap_limit`.
-  TimeSteppedEngine(Store particles, const Slab<S>& slab, Collision collision,
-                    TimeStepOptions<S> options = {}, Plates plates = {}, BodyForce gravity = {},
-                    Probe probe = {}, Forcing forcing = {}, std::uint64_t seed = 1)
-      : TimeSteppedEngine(Restoring{}, std::move(particles), slab, collision, options, plates,
-                          gravity, std::move(probe), std::move(forcing)) {
+  explicit TimeSteppedEngine(Setup setup)
+      : TimeSteppedEngine(Restoring{}, std::move(setup.particles), setup.geometry,
+                          setup.collision, setup.options, setup.plates, setup.body_force,
+                          std::move(setup.probe), std::move(setup.forcing)) {
+    const std::uint64_t seed = setup.seed;
     if constexpr (driven) {
       random_.reseed(seed, 0);
       if constexpr (requires(ForcingView view) { forcing_.begin(view); }) {
@@ -474,6 +349,9 @@ class TimeSteppedEngine {
     }
     return team_->user_view;
   }
+  /// Positions and velocities of the spheres, in the order they were given (as particles()).
+  [[nodiscard]] const Matrix3X<S>& positions() const { return particles().positions(); }
+  [[nodiscard]] const Matrix3X<S>& velocities() const { return particles().velocities(); }
   [[nodiscard]] const Slab<S>& slab() const { return slab_; }
   /// The contact law.
   [[nodiscard]] const Collision& collision() const { return collision_; }
@@ -522,15 +400,20 @@ class TimeSteppedEngine {
   }
   /// The forcing, with its options and what it has given so far.
   [[nodiscard]] const Forcing& forcing() const requires driven { return forcing_; }
-  /// Starts a new averaging window: the probe, the accounts and the largest overlap restart.
-  void reset_energy_accounts() requires probing {
-    accounts_ = {};
-    probe_.reset();
+  /// Starts a new averaging window (call after settling): the largest overlap restarts, and
+  /// with a probe the probe and the energy accounts.
+  void start_measurement() {
+    if constexpr (probing) {
+      accounts_ = {};
+      probe_.reset();
+    }
     reset_largest_overlap();
   }
 
   /// The deepest contact, sphere–sphere or sphere–plate, at the end of any step since the
-  /// start or the last reset (reset_largest_overlap, reset_energy_accounts).
+  /// start or the last start_measurement() (or reset_largest_overlap()). Soft contacts overlap
+  /// by design, so it is the deepest seen over a window; the event-driven engine's
+  /// largest_overlap(), where overlaps come of rounding alone, is the state's now.
   [[nodiscard]] const OverlapRecord<S>& largest_overlap() const { return deepest_; }
   /// Forgets the deepest contact seen so far.
   void reset_largest_overlap() { deepest_ = {}; }
@@ -1350,9 +1233,9 @@ class TimeSteppedEngine {
     // once, before the search, their transfers overlap each other and the search.
     for (const std::int32_t j : shares.foreign[std::size_t(t)]) {
       prefetch_sphere</*write=*/false>(j);
-      __builtin_prefetch(shares.foreign_force[std::size_t(t)].data() + 3 * j, 1);
+      detail::prefetch_for_write(shares.foreign_force[std::size_t(t)].data() + 3 * j);
       if constexpr (rotates) {
-        __builtin_prefetch(shares.foreign_spin[std::size_t(t)].data() + 3 * j, 1);
+        detail::prefetch_for_write(shares.foreign_spin[std::size_t(t)].data() + 3 * j);
       }
     }
     mine.touching_pairs = find_touching(list, mine.pairs);
@@ -1376,9 +1259,9 @@ class TimeSteppedEngine {
     for (int u = 0; u < threads_; ++u) {
       for (const std::int32_t j : shares.foreign_moved_by(u, t)) {
         prefetch_sphere</*write=*/true>(j);
-        __builtin_prefetch(shares.foreign_force[std::size_t(u)].data() + 3 * j, 1);
+        detail::prefetch_for_write(shares.foreign_force[std::size_t(u)].data() + 3 * j);
         if constexpr (rotates) {
-          __builtin_prefetch(shares.foreign_spin[std::size_t(u)].data() + 3 * j, 1);
+          detail::prefetch_for_write(shares.foreign_spin[std::size_t(u)].data() + 3 * j);
         }
       }
     }
@@ -1400,11 +1283,16 @@ class TimeSteppedEngine {
   // Asks for the cache lines of sphere j's position, velocity and spin.
   template <bool Write>
   void prefetch_sphere(Index j) const {
-    __builtin_prefetch(particles_.positions().data() + 3 * j, Write);
-    __builtin_prefetch(particles_.velocities().data() + 3 * j, Write);
-    if constexpr (rotates) {
-      __builtin_prefetch(particles_.angular_velocities().data() + 3 * j, Write);
-    }
+    const auto ask = [](const S* line) {
+      if constexpr (Write) {
+        detail::prefetch_for_write(line);
+      } else {
+        detail::prefetch(line);
+      }
+    };
+    ask(particles_.positions().data() + 3 * j);
+    ask(particles_.velocities().data() + 3 * j);
+    if constexpr (rotates) ask(particles_.angular_velocities().data() + 3 * j);
   }
 
   // The pairs of all threads' outer lists, joined for the forcing's partner table.

@@ -8,10 +8,12 @@
 /// drifting (a test checks the equality).
 
 #include <limits>
+#include <string>
 
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
+#include "granlayer/forcing/random_kicks.hpp"
 
 namespace granlayer {
 
@@ -19,11 +21,19 @@ namespace granlayer {
 /// in pairs of opposite kicks (see the file comment). It acts only where there are plates (Slab).
 class HotWall {
  public:
-  HotWall() : HotWall(0.1) {}
-  /// `kick`: standard deviation of each in-plane component, > 0.
-  explicit HotWall(double kick) : kick_(kick) {
+  HotWall() : HotWall(KickOptions{}) {}
+  /// `options.kick`: standard deviation of each in-plane component, > 0. The hot wall kicks at
+  /// every plate collision, so `options.per_collision` must be left at 1.
+  explicit HotWall(KickOptions options) : kick_(options.kick) {
     require_in_range("kick", kick_, std::numeric_limits<double>::min(),
                      std::numeric_limits<double>::max(), "(0, inf)");
+    if (options.per_collision != 1) {
+      throw ParameterError("kicks_per_collision",
+                           "granlayer: parameter 'kicks_per_collision' = " +
+                               detail::format_value(options.per_collision) +
+                               " does not apply to the hot wall, which kicks at every plate "
+                               "collision; allowed: 1");
+    }
   }
 
   template <class Context>

@@ -1,0 +1,94 @@
+#pragma once
+/// \file
+/// What an event-driven scene is set up from: the policies (HardSpherePolicies), the engine's
+/// options, the set-up aggregate that names every part (EventDrivenSetup), and the counts a run
+/// reports (EventCounts).
+
+#include <concepts>
+#include <cstdint>
+
+#include "granlayer/collision/hard_sphere.hpp"
+#include "granlayer/core/types.hpp"
+#include "granlayer/dissipation/inelastic.hpp"
+#include "granlayer/engine/event_queue.hpp"
+#include "granlayer/engine/shell_lists.hpp"
+#include "granlayer/forcing/gravity.hpp"
+#include "granlayer/forcing/none.hpp"
+#include "granlayer/forcing/vibrated_plates.hpp"
+#include "granlayer/observe/collisional_pressure.hpp"
+#include "granlayer/observe/energy_input.hpp"
+
+namespace granlayer {
+
+/// Settings of the event-driven engine that are not physics.
+struct EventDrivenOptions {
+  /// TC model duration (engine time units, >= 0; 0 switches it off): a collision within this
+  /// time of either sphere's previous collision is elastic. With gravity or moving plates it
+  /// is also the shortest hop of a sphere resting on a plate, and must be > 0.
+  double tc_duration = 0;
+  /// Events between clock rebases, >= 1.
+  std::int64_t rebase_interval = std::int64_t(1) << 22;
+  /// Skin of the shell neighbour lists, in diameters (ShellLists only; see ShellListOptions).
+  double skin = 0.3;
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(tc_duration, rebase_interval, skin);
+  }
+};
+
+/// The policies of an event-driven scene. Derive and override only what differs:
+/// `struct Measured : HardSpherePolicies { using observer = CollisionalPressure; };`
+/// The defaults are the fastest measured at the paper's densities (docs/performance.md):
+/// shell lists win from ρ ≈ 0.4 on (cell lists in dilute gases), the calendar queue beats the
+/// heap.
+struct HardSpherePolicies {
+  using collision = HardSphereCollision<double>;  ///< an ImpulsiveCollision
+  using neighbors = ShellLists;             ///< ShellLists or CellCrossing
+  using forcing = NoForcing;                ///< an EventForcing
+  using dissipation = InelasticCollisions;  ///< a DissipationPolicy
+  using observer = NoObserver;              ///< told of every velocity change
+  using queue = DefaultEventQueue;          ///< a ParticleEventQueue (CalendarQueue)
+  using plates = StillPlates<double>;       ///< StillPlates or VibratedPlates (slab only)
+  using body_force = NoGravity;             ///< NoGravity or Gravity<double> (slab only)
+  using probe = NoEnergyProbe;              ///< NoEnergyProbe, PlateWorkTotals or PlateWorkMap
+};
+
+/// What happened in a run so far.
+struct EventCounts {
+  std::int64_t collisions = 0;       ///< sphere–sphere collisions
+  std::int64_t wall_collisions = 0;  ///< sphere–plate collisions
+  std::int64_t cell_crossings = 0;   ///< neighbour-region exits (cells or shells)
+  std::int64_t stale = 0;            ///< predictions found out of date when due
+  std::int64_t elastic_by_tc = 0;    ///< collisions made elastic by the TC model
+  std::int64_t lifted = 0;           ///< plate collisions sent off by the resting rule
+  /// What a checkpoint keeps (checkpoint/state_archive.hpp).
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(collisions, wall_collisions, cell_crossings, stale, elastic_by_tc, lifted);
+  }
+  /// Every event taken from the queue.
+  [[nodiscard]] std::int64_t events() const {
+    return collisions + wall_collisions + cell_crossings + stale;
+  }
+};
+
+/// Everything an event-driven scene starts from, each part by name (designated initialisers,
+/// in this order); what a scene leaves out takes its default:
+/// `{.geometry = slab, .positions = r, .velocities = v, .collision = {.restitution = 0.9}}`.
+template <class G, class Policies = HardSpherePolicies>
+struct EventDrivenSetup {
+  G geometry;                    ///< The box: Slab or PeriodicBox, lengths in diameters.
+  Matrix3X<double> positions;    ///< 3 × N centres; no two spheres may overlap.
+  Matrix3X<double> velocities;   ///< 3 × N.
+  typename Policies::collision collision{};      ///< The collision rule and its parameters.
+  EventDrivenOptions options{};                  ///< TC model, clock rebase, list skin.
+  typename Policies::forcing forcing{};          ///< The energy input (NoForcing: none).
+  typename Policies::dissipation dissipation{};  ///< Inelastic collisions or a global sink.
+  typename Policies::plates plates{};            ///< Still or vibrated plates (slab only).
+  typename Policies::body_force body_force{};    ///< NoGravity or Gravity (slab only).
+  typename Policies::probe probe{};              ///< The plates' energy input, if measured.
+  std::uint64_t seed = 1;  ///< Seeds the engine's random generator (the forcing's kicks).
+};
+
+}  // namespace granlayer
