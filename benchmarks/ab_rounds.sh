@@ -29,8 +29,12 @@ rate() {  # binary -> lines "name items_per_second"
     --benchmark_min_time="$min_time" --benchmark_format=json 2>/dev/null |
     /usr/bin/python3 -c '
 import json, sys
-for b in json.load(sys.stdin)["benchmarks"]:
-    print(b["name"], b["items_per_second"])'
+text = sys.stdin.read()
+runs = json.loads(text)["benchmarks"] if text.strip() else []
+if not runs:
+    sys.exit("ab_rounds.sh: error: no benchmark of %s matches the filter" % sys.argv[1])
+for b in runs:
+    print(b["name"], b["items_per_second"])' "$1"
 }
 for round in $(seq "$rounds"); do
   if ((round % 2)); then

@@ -21,14 +21,16 @@ NoSphereState none;
 
 PairChange<double> collide(const HardSphereCollision<>& rule, const Vec3<double>& n,
                            const Vec3<double>& v_ij, bool elastic = false) {
-  return rule.pair(PairImpact<double>{.normal = n, .velocity = v_ij, .velocity_scale = 1,
+  return rule.pair(PairImpact<double>{.normal = n, .velocity = v_ij, .normal_speed = n.dot(v_ij),
+                                      .velocity_scale = 1,
                                       .first = 0, .second = 1, .elastic = elastic,
                                       .first_state = none, .second_state = none});
 }
 
 PlateChange<double> bounce(const HardSphereCollision<>& rule, const Vec3<double>& n,
                            const Vec3<double>& v, bool elastic = false) {
-  return rule.plate(PlateImpact<double>{.normal = n, .velocity = v, .velocity_scale = 1,
+  return rule.plate(PlateImpact<double>{.normal = n, .velocity = v, .normal_speed = n.dot(v),
+                                        .velocity_scale = 1,
                                         .sphere = 0, .plate = 0, .elastic = elastic,
                                         .state = none});
 }

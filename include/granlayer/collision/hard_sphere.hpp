@@ -4,6 +4,7 @@
 /// event-driven engine's default collision rule (an ImpulsiveCollision).
 
 #include "granlayer/collision/impact.hpp"
+#include "granlayer/core/config.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
 
@@ -35,21 +36,26 @@ struct HardSphereCollision {
   /// Equal masses: Δv_i = −(1 + e)/2 (n·v_ij) n = −Δv_j; the loss is −Δv_i·(v_ij + Δv_i),
   /// which is (1 − e²)/4 (n·v_ij)².
   template <class State>
-  [[nodiscard]] PairChange<S> pair(const PairImpact<S, State>& impact) const {
-    const S e = impact.elastic ? S(1) : restitution;
-    const Vec3<S>& n = impact.normal;
-    const Vec3<S> dv = (-(S(1) + e) / S(2) * n.dot(impact.velocity)) * n;
-    return {dv, -dv, -dv.dot(impact.velocity + dv)};
+  [[nodiscard]] GRANLAYER_INLINE PairChange<S> pair(const PairImpact<S, State>& impact) const {
+    // The factor first: it is known before the impact's speed, off the dependency chain. The
+    // change is filled member by member, which keeps it in registers in the engine's loop.
+    const S factor = impact.elastic ? S(-1) : -(S(1) + restitution) / S(2);
+    PairChange<S> change;
+    change.first = (factor * impact.normal_speed) * impact.normal;
+    change.second = -change.first;
+    change.lost = -change.first.dot(impact.velocity + change.first);
+    return change;
   }
 
   /// Δv = −(1 + e_wall)(n·v) n in the plate's frame.
   template <class State>
-  [[nodiscard]] PlateChange<S> plate(const PlateImpact<S, State>& impact) const {
-    const S e = impact.elastic ? S(1) : wall_restitution;
-    const Vec3<S>& n = impact.normal;
+  [[nodiscard]] GRANLAYER_INLINE PlateChange<S> plate(const PlateImpact<S, State>& impact) const {
+    const S factor = impact.elastic ? S(-2) : -(S(1) + wall_restitution);
     const Vec3<S>& v = impact.velocity;
-    const Vec3<S> dv = (-(S(1) + e) * n.dot(v)) * n;
-    return {dv, S(0.5) * (v.squaredNorm() - (v + dv).squaredNorm())};
+    PlateChange<S> change;
+    change.velocity = (factor * impact.normal_speed) * impact.normal;
+    change.lost = S(0.5) * (v.squaredNorm() - (v + change.velocity).squaredNorm());
+    return change;
   }
 };
 

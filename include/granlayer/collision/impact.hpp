@@ -43,6 +43,7 @@ template <class S, class State = NoSphereState>
 struct PairImpact {
   Vec3<S> normal;        ///< Unit normal r̂_ij, from j's centre to i's.
   Vec3<S> velocity;      ///< v_i − v_j of the centres, approaching: normal · velocity < 0.
+  S normal_speed;        ///< normal · velocity, as the engine computed it (< 0).
   S velocity_scale;      ///< Real velocities are this times the ones given (> 0).
   Index first;           ///< i, in the caller's numbering of the spheres.
   Index second;          ///< j, likewise.
@@ -68,6 +69,7 @@ template <class S, class State = NoSphereState>
 struct PlateImpact {
   Vec3<S> normal;    ///< Unit normal of the plate, pointing into the box.
   Vec3<S> velocity;  ///< The sphere's velocity relative to the plate, normal · velocity < 0.
+  S normal_speed;    ///< normal · velocity, as the engine computed it (< 0).
   S velocity_scale;  ///< As for PairImpact.
   Index sphere;      ///< The sphere, in the caller's numbering.
   int plate;         ///< 0 the bottom plate, 1 the lid.

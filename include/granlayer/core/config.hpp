@@ -9,6 +9,16 @@
 #define GRANLAYER_NO_UNIQUE_ADDRESS [[no_unique_address]]
 #endif
 
+/// Asks the compiler to inline a small function into a hot loop even when its size heuristics
+/// would not (a call there costs more than the function's body).
+#if defined(__GNUC__) || defined(__clang__)
+#define GRANLAYER_INLINE [[gnu::always_inline]] inline
+#elif defined(_MSC_VER)
+#define GRANLAYER_INLINE __forceinline
+#else
+#define GRANLAYER_INLINE inline
+#endif
+
 /// Library version, kept in step with the CMake project version.
 #define GRANLAYER_VERSION_MAJOR 0
 #define GRANLAYER_VERSION_MINOR 1

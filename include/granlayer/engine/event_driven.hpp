@@ -783,6 +783,7 @@ class EventDrivenEngine {
     const PairChange<double> change = collision_.pair(PairImpact<double, SphereState>{
         .normal = n,
         .velocity = vij,
+        .normal_speed = n.dot(vij),
         .velocity_scale = f,
         .first = user_of_slot_[std::size_t(i)],
         .second = user_of_slot_[std::size_t(j)],
@@ -885,6 +886,7 @@ class EventDrivenEngine {
     const PlateChange<double> change = collision_.plate(PlateImpact<double, SphereState>{
         .normal = Vec3<double>(0, 0, normal),
         .velocity = relative,
+        .normal_speed = normal * relative.z(),
         .velocity_scale = 1.0,
         .sphere = user_of_slot_[std::size_t(i)],
         .plate = plate,
@@ -921,9 +923,11 @@ class EventDrivenEngine {
     const double f = scale();
     // Plate collisions take part in the TC model: without them a sphere pressed between a plate
     // and its neighbours collapses, its collisions crowding towards a time the clock never passes.
+    const double normal = plate == 0 ? 1.0 : -1.0;
     const PlateChange<double> change = collision_.plate(PlateImpact<double, SphereState>{
-        .normal = Vec3<double>(0, 0, plate == 0 ? 1.0 : -1.0),
+        .normal = Vec3<double>(0, 0, normal),
         .velocity = before,
+        .normal_speed = normal * before.z(),
         .velocity_scale = f,
         .sphere = user_of_slot_[std::size_t(i)],
         .plate = plate,
