@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// What an event-driven scene is set up from: the policies (HardSpherePolicies), the engine's
-/// options, the set-up aggregate that names every part (EventDrivenSetup), and the counts a run
-/// reports (EventCounts).
+/// options, the set-up aggregate that names every part (EventDrivenSetup), and the records a
+/// run keeps (EventCounts, EventDrivenEnergyAccounts).
 
 #include <concepts>
 #include <cstdint>
@@ -70,6 +70,21 @@ struct EventCounts {
   /// Every event taken from the queue.
   [[nodiscard]] std::int64_t events() const {
     return collisions + wall_collisions + cell_crossings + stale;
+  }
+};
+
+/// Energy put in by the forcing and taken out by dissipation (inelastic collisions or the
+/// sink) since the last start_measurement(), unit mass. Kept only when the scene has a
+/// forcing, moving plates or gravity (keeps_energy_accounts); zero otherwise. The budget:
+/// change of kinetic + potential energy = injected − dissipated + lifted.
+struct EventDrivenEnergyAccounts {
+  double injected = 0;    ///< by the forcing's kicks and the moving plates' work
+  double dissipated = 0;  ///< by inelastic collisions (plate ones in the plate's frame)
+  double lifted = 0;      ///< by the resting rule (engine/detail/event_driven_impacts.hpp)
+  double since = 0;       ///< simulated time the accounts started
+  template <class Archive>
+  void visit_state(Archive& archive) {
+    archive(injected, dissipated, lifted, since);
   }
 };
 
