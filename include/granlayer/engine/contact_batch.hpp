@@ -18,9 +18,8 @@
 #include <cstdint>
 #include <limits>
 
-#include <Eigen/Core>
-
 #include "granlayer/core/types.hpp"
+#include "granlayer/engine/detail/packet2.hpp"
 
 namespace granlayer {
 
@@ -33,14 +32,13 @@ class ContactBatch {
   // The kernel works on packets of two doubles (one SSE2 or NEON register; a plain double
   // where neither exists): a shell list at ρ = 0.75 holds about 7 candidates, and wider groups
   // would spend more on padding the last one than they save (docs/notes/performance-log.md,
-  // "Taking the data-dependent branches out"). Eigen's packet functions are used directly, for
-  // selects that stay in vector registers: on arrays this short, GCC compiles Eigen's `select`
-  // to a branch per lane, which mispredicts here.
-  using Packet = Eigen::internal::find_best_packet<double, 2>::type;
+  // "Taking the data-dependent branches out"). Selects stay in vector registers: on arrays this
+  // short, GCC compiles Eigen's public `select` to a branch per lane, which mispredicts here.
+  using Packet = detail::Packet2;
 
  public:
   /// Candidates computed together, the width of the kernel's vector registers.
-  static constexpr int lanes = Eigen::internal::unpacket_traits<Packet>::size;
+  static constexpr int lanes = Packet::lanes;
 
   /// Adds candidate `who` at separation `r` = r_i − r_j with relative velocity `v` = v_i − v_j.
   /// The batch must not be full.
@@ -64,9 +62,9 @@ class ContactBatch {
   /// batch.
   [[gnu::always_inline]] inline void take_earliest(double contact, double& best,
                                                    std::int32_t& who) {
-    namespace simd = Eigen::internal;
+    using detail::load, detail::less, detail::max, detail::select, detail::set1, detail::sqrt;
     const auto dot = [](Packet ax, Packet ay, Packet az, Packet bx, Packet by, Packet bz) {
-      return simd::padd(simd::padd(simd::pmul(ax, bx), simd::pmul(ay, by)), simd::pmul(az, bz));
+      return (ax * bx + ay * by) + az * bz;
     };
     if (size_ == 0) return;
     // The lanes after the last candidate, at rest: they complete the last packet whether or
@@ -76,41 +74,40 @@ class ContactBatch {
       rx_[pad] = ry_[pad] = rz_[pad] = 1;
       vx_[pad] = vy_[pad] = vz_[pad] = 0;
     }
-    const Packet contact2 = simd::pset1<Packet>(contact * contact);
-    const Packet zero = simd::pset1<Packet>(0.0);
-    const Packet never = simd::pset1<Packet>(std::numeric_limits<double>::infinity());
-    const Packet step = simd::pset1<Packet>(double(lanes));
+    const Packet contact2 = set1(contact * contact);
+    const Packet zero = set1(0.0);
+    const Packet never = set1(std::numeric_limits<double>::infinity());
+    const Packet step = set1(double(lanes));
     Packet earliest = never;
     // Each lane keeps the index of its own earliest candidate (the first of equal times, by
     // the strict comparison), so that no search for it follows: one would mispredict its exit.
     Packet at = zero;
-    Packet index = simd::plset<Packet>(0.0);
+    Packet index = detail::counting_from(0.0);
     for (int k = 0; k < size_; k += lanes) {
       const auto u = static_cast<std::size_t>(k);
-      const Packet rx = simd::ploadu<Packet>(&rx_[u]), ry = simd::ploadu<Packet>(&ry_[u]);
-      const Packet rz = simd::ploadu<Packet>(&rz_[u]), vx = simd::ploadu<Packet>(&vx_[u]);
-      const Packet vy = simd::ploadu<Packet>(&vy_[u]), vz = simd::ploadu<Packet>(&vz_[u]);
+      const Packet rx = load(&rx_[u]), ry = load(&ry_[u]), rz = load(&rz_[u]);
+      const Packet vx = load(&vx_[u]), vy = load(&vy_[u]), vz = load(&vz_[u]);
       const Packet b = dot(rx, ry, rz, vx, vy, vz);
-      const Packet c = simd::psub(dot(rx, ry, rz, rx, ry, rz), contact2);
+      const Packet c = dot(rx, ry, rz, rx, ry, rz) - contact2;
       const Packet a = dot(vx, vy, vz, vx, vy, vz);
-      const Packet discriminant = simd::psub(simd::pmul(b, b), simd::pmul(a, c));
+      const Packet discriminant = b * b - a * c;
       // Approaching (b < 0) with a real root (D > 0; touching pairs have c ≤ 0, so D ≥ b² > 0).
       // Lanes that miss compute a harmless value that the select throws away.
-      const Packet root = simd::psqrt(simd::pmax(discriminant, zero));
-      const Packet t = simd::pmax(simd::pdiv(c, simd::psub(root, b)), zero);
-      const Packet hits = simd::pand(simd::pcmp_lt(b, zero), simd::pcmp_lt(zero, discriminant));
-      const Packet time = simd::pselect(hits, t, never);
-      const Packet earlier = simd::pcmp_lt(time, earliest);
-      at = simd::pselect(earlier, index, at);
-      earliest = simd::pselect(earlier, time, earliest);
-      index = simd::padd(index, step);
+      const Packet root = sqrt(max(discriminant, zero));
+      const Packet t = max(c / (root - b), zero);
+      const Packet hits = less(b, zero) & less(zero, discriminant);
+      const Packet time = select(hits, t, never);
+      const Packet earlier = less(time, earliest);
+      at = select(earlier, index, at);
+      earliest = select(earlier, time, earliest);
+      index = index + step;
     }
     // Across the lanes: the earliest time, and of equal times the lowest index. Which lane and
     // whether it beats `best` are as random as the candidates, so both are taken by arithmetic
     // rather than by branches.
     alignas(16) std::array<double, lanes> times{}, indices{};
-    simd::pstoreu(times.data(), earliest);
-    simd::pstoreu(indices.data(), at);
+    detail::store(times.data(), earliest);
+    detail::store(indices.data(), at);
     double first = times[0];
     double first_at = indices[0];
     for (int lane = 1; lane < lanes; ++lane) {
