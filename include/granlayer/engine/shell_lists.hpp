@@ -220,7 +220,7 @@ class ShellLists {
   // Calls f(j, shift) for every j ≠ i whose centre is within range_ of i's (in projection in
   // the slab), with the shift of j's nearest image.
   template <class F>
-  void for_each_centre_near(Index i, F&& f) const {
+  void for_each_centre_near(Index i, F&& f) {
     const Vec3<double> ci = centre_of(i);
     const std::array<int, 3> at = members_.coordinates(members_.cell_of(i));
     std::array<int, 3> low{}, high{};
@@ -331,7 +331,7 @@ class ShellLists {
   std::array<Vec3<double>, 27> shifts_{};
   detail::CellMembership members_;
   // Scratch of for_each_centre_near: one slot more than a list holds, the overflow's.
-  mutable std::vector<std::uint64_t> near_;
+  std::vector<std::uint64_t> near_;
 };
 
 }  // namespace granlayer
