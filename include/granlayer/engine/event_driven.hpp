@@ -161,22 +161,8 @@ class EventDrivenEngine {
     collision_.validate();
     plates_.validate();
     gravity_.validate();
-    if constexpr (curved_plate_times) {
-      require_in_range("tc_duration", options_.tc_duration, std::numeric_limits<double>::min(),
-                       std::numeric_limits<double>::max(),
-                       "(0, inf) with gravity or moving plates (the resting rule's hop)");
-    } else {
-      require_in_range("tc_duration", options_.tc_duration, 0.0,
-                       std::numeric_limits<double>::max(), "[0, inf)");
-    }
-    require_in_range<std::int64_t>("rebase_interval", options_.rebase_interval, 1,
-                                   std::numeric_limits<std::int64_t>::max(), "[1, 2^63)");
-    if (velocities.cols() != positions.cols()) {
-      throw ParameterError("velocities", "granlayer: 'velocities' has " +
-                                             std::to_string(velocities.cols()) +
-                                             " columns; it must have one per sphere (" +
-                                             std::to_string(positions.cols()) + ")");
-    }
+    options_.validate(/*resting_rule=*/curved_plate_times);
+    const Matrix3X<double> start = Checks::wrapped_start(*this, positions, velocities);
     const Index n = positions.cols();
     if constexpr (std::is_same_v<Neighbors, ShellLists>) {
       neighbors_.setup(geometry_, n, ShellListOptions{.skin = options_.skin});
@@ -191,16 +177,6 @@ class EventDrivenEngine {
     large_ = is_large(n);
     last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
     events_.assign(std::size_t(n), Event{});
-    Matrix3X<double> start(3, n);
-    for (Index i = 0; i < n; ++i) {
-      start.col(i) = geometry_.wrap(positions.col(i).eval());
-      if (!geometry_.contains_center(start.col(i)) || !start.col(i).allFinite() ||
-          !velocities.col(i).allFinite()) {
-        throw ParameterError("positions", "granlayer: sphere " + std::to_string(i) +
-                                              " starts outside the box or with a non-finite "
-                                              "position or velocity");
-      }
-    }
     // Spheres are stored in Z order of their starting positions, so that spheres close in
     // space are close in memory and a prediction's neighbours share cache lines. Outputs are
     // returned in the caller's order.
@@ -212,13 +188,7 @@ class EventDrivenEngine {
       neighbors_.insert(k, sphere(k).r);
     }
     if constexpr (requires { neighbors_.finish_insertion(); }) neighbors_.finish_insertion();
-    // Overlapping spheres have no hard-sphere dynamics: refuse them rather than run garbage.
-    const double overlap = largest_overlap();
-    if (overlap > 1e-9 * geometry_.diameter) {
-      throw ParameterError("positions", "granlayer: the starting positions overlap by " +
-                                            detail::format_value(overlap) +
-                                            " diameters; allowed: at most 1e-9");
-    }
+    Checks::refuse_overlapping_start(*this);
     for (Index i = 0; i < n; ++i) predict(i);
     if constexpr (has_velocity_scale) scale_.squares = squared_speed_sum();
     if constexpr (requires(View view) { forcing_.begin(view); }) {

@@ -6,8 +6,10 @@
 
 #include <concepts>
 #include <cstdint>
+#include <limits>
 
 #include "granlayer/collision/hard_sphere.hpp"
+#include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
 #include "granlayer/engine/event_queue.hpp"
@@ -34,6 +36,21 @@ struct EventDrivenOptions {
   template <class Archive>
   void visit_state(Archive& archive) {
     archive(tc_duration, rebase_interval, skin);
+  }
+
+  /// Throws ParameterError naming the first setting out of range; with the `resting_rule`
+  /// (gravity or moving plates) tc_duration must be > 0.
+  void validate(bool resting_rule) const {
+    if (resting_rule) {
+      require_in_range("tc_duration", tc_duration, std::numeric_limits<double>::min(),
+                       std::numeric_limits<double>::max(),
+                       "(0, inf) with gravity or moving plates (the resting rule's hop)");
+    } else {
+      require_in_range("tc_duration", tc_duration, 0.0, std::numeric_limits<double>::max(),
+                       "[0, inf)");
+    }
+    require_in_range<std::int64_t>("rebase_interval", rebase_interval, 1,
+                                   std::numeric_limits<std::int64_t>::max(), "[1, 2^63)");
   }
 };
 

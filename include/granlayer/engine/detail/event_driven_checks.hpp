@@ -21,6 +21,40 @@ template <class E>
 struct EventDrivenChecks {
   using G = typename E::Geometry;
 
+  // The starting positions folded into the box; ParameterError for velocities of another size,
+  // and for a sphere outside the box or with a non-finite position or velocity.
+  static Matrix3X<double> wrapped_start(const E& e, const Matrix3X<double>& positions,
+                                        const Matrix3X<double>& velocities) {
+    if (velocities.cols() != positions.cols()) {
+      throw ParameterError("velocities", "granlayer: 'velocities' has " +
+                                             std::to_string(velocities.cols()) +
+                                             " columns; it must have one per sphere (" +
+                                             std::to_string(positions.cols()) + ")");
+    }
+    const Index n = positions.cols();
+    Matrix3X<double> start(3, n);
+    for (Index i = 0; i < n; ++i) {
+      start.col(i) = e.geometry_.wrap(positions.col(i).eval());
+      if (!e.geometry_.contains_center(start.col(i)) || !start.col(i).allFinite() ||
+          !velocities.col(i).allFinite()) {
+        throw ParameterError("positions", "granlayer: sphere " + std::to_string(i) +
+                                              " starts outside the box or with a non-finite "
+                                              "position or velocity");
+      }
+    }
+    return start;
+  }
+
+  // Overlapping spheres have no hard-sphere dynamics: refuse them rather than run garbage.
+  static void refuse_overlapping_start(const E& e) {
+    const double overlap = largest_overlap(e);
+    if (overlap > 1e-9 * e.geometry_.diameter) {
+      throw ParameterError("positions", "granlayer: the starting positions overlap by " +
+                                            format_value(overlap) +
+                                            " diameters; allowed: at most 1e-9");
+    }
+  }
+
   // EventDrivenEngine::largest_overlap().
   [[nodiscard]] static double largest_overlap(const E& e) {
     const Matrix3X<double> p = e.positions();
