@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "granlayer/collision/impact.hpp"
+#include "granlayer/core/config.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/engine/detail/event_records.hpp"
 #include "granlayer/engine/queue_concepts.hpp"
@@ -120,15 +121,7 @@ struct EventDrivenImpacts {
     const Vec3<double> before = s.v;
     // The rule works in the plate's frame (its velocity change is the same in the box's).
     const Vec3<double> relative(before.x(), before.y(), before.z() - plate_speed);
-    const PlateChange<double> change = e.collision_.plate(PlateImpact<double, SphereState>{
-        .normal = Vec3<double>(0, 0, normal),
-        .velocity = relative,
-        .normal_speed = normal * relative.z(),
-        .velocity_scale = 1.0,
-        .sphere = e.user_of_slot_[std::size_t(i)],
-        .plate = plate,
-        .elastic = Dissipation::elastic_collisions || e.within_tc(i),
-        .state = e.state_of(i)});
+    const PlateChange<double> change = ask_rule_at_plate(e, i, plate, relative, 1.0);
     // The relative normal speed after the collision, >= 0.
     const double restituted = std::max(normal * (relative.z() + change.velocity.z()), 0.0);
     // The acceleration pressing the sphere on the plate: gravity and the plate's own.
@@ -158,21 +151,29 @@ struct EventDrivenImpacts {
     s.r.z() = plate == 0 ? e.geometry_.z_min() : e.geometry_.z_max();
     const Vec3<double> before = s.v;
     const double f = e.scale();
-    // Plate collisions take part in the TC model: without them a sphere pressed between a plate
-    // and its neighbours collapses, its collisions crowding towards a time the clock never passes.
+    const PlateChange<double> change = ask_rule_at_plate(e, i, plate, before, f);
+    s.v += change.velocity;
+    if constexpr (E::keeps_energy_accounts) e.accounts_.dissipated += f * f * change.lost;
+    finish_plate_collision(e, i, plate, before);
+  }
+
+  // The collision rule's answer for sphere i at `plate`, moving at `velocity` relative to it
+  // (stored units, `scale` the velocity scale). Plate collisions take part in the TC model:
+  // without them a sphere pressed between a plate and its neighbours collapses, its collisions
+  // crowding towards a time the clock never passes.
+  GRANLAYER_INLINE static PlateChange<double> ask_rule_at_plate(E& e, Index i, int plate,
+                                                                const Vec3<double>& velocity,
+                                                                double scale) {
     const double normal = plate == 0 ? 1.0 : -1.0;
-    const PlateChange<double> change = e.collision_.plate(PlateImpact<double, SphereState>{
+    return e.collision_.plate(PlateImpact<double, SphereState>{
         .normal = Vec3<double>(0, 0, normal),
-        .velocity = before,
-        .normal_speed = normal * before.z(),
-        .velocity_scale = f,
+        .velocity = velocity,
+        .normal_speed = normal * velocity.z(),
+        .velocity_scale = scale,
         .sphere = e.user_of_slot_[std::size_t(i)],
         .plate = plate,
         .elastic = Dissipation::elastic_collisions || e.within_tc(i),
         .state = e.state_of(i)});
-    s.v += change.velocity;
-    if constexpr (E::keeps_energy_accounts) e.accounts_.dissipated += f * f * change.lost;
-    finish_plate_collision(e, i, plate, before);
   }
 
   // What every plate collision ends with, still or moving plate alike, once sphere i's velocity
@@ -187,7 +188,8 @@ struct EventDrivenImpacts {
       e.observer_.plate_collided(plate, (s.v.z() - before.z()) * f);
     }
     if constexpr (E::probing) {
-      e.probe_.add_plate_work(s.r, plate, 0.5 * f * f * (s.v.squaredNorm() - before.squaredNorm()));
+      e.probe_.add_plate_work(s.r, plate,
+                              0.5 * f * f * (s.v.squaredNorm() - before.squaredNorm()));
     }
     ++s.counter;
     s.last_partner = -1;
@@ -217,7 +219,6 @@ struct EventDrivenImpacts {
     s.last_partner = -1;
     if (i != e.deferred_[0] && i != e.deferred_[1]) e.predict(i);
   }
-
 };
 
 }  // namespace granlayer::detail
