@@ -6,6 +6,7 @@
 # to the next "## "). Every flag of one list must be in the other: a flag added to a runner
 # without its row fails, and so does a row left behind by a flag renamed or removed.
 cmake_minimum_required(VERSION 3.25)  # IN_LIST, in script mode too
+include("${CMAKE_CURRENT_LIST_DIR}/parameters_section.cmake")
 if(NOT EXISTS "${DOCS}")
   message(FATAL_ERROR "parameters_doc.cmake: give -DDOCS=<docs/parameters.md>")
 endif()
@@ -36,16 +37,9 @@ foreach(pair "HARD;granlayer-hard" "SOFT;granlayer-soft" "SWEEP;granlayer-sweep"
     continue()
   endif()
 
-  string(FIND "${docs}" "\n## ${title}\n" start)
-  if(start EQUAL -1)
-    string(APPEND failures "\n${DOCS} has no section '## ${title}'")
+  parameters_section("${docs}" "${title}" section failures)
+  if(section STREQUAL "")
     continue()
-  endif()
-  string(SUBSTRING "${docs}" ${start} -1 section)
-  string(SUBSTRING "${section}" 1 -1 rest)
-  string(FIND "${rest}" "\n## " end)
-  if(NOT end EQUAL -1)
-    string(SUBSTRING "${rest}" 0 ${end} section)
   endif()
   string(REGEX MATCHALL "\n\\| `--[a-z0-9][-a-z0-9]*` \\|" rows "${section}")
   set(doc_flags "")

@@ -7,6 +7,7 @@
 # interrupted-run checkpoint written) and its message matches: the flag, the value and the range
 # or the contradiction. Each command line asks for those outputs, in its own empty directory.
 # Last, every flag of each program's --help must appear in that program's table of DOCS.
+include("${CMAKE_CURRENT_LIST_DIR}/parameters_section.cmake")
 foreach(program HARD SOFT SWEEP)
   if(NOT EXISTS "${${program}}")
     message(FATAL_ERROR "refusals.cmake: give -D${program}=<program>")
@@ -383,16 +384,9 @@ foreach(pair "HARD;granlayer-hard" "SOFT;granlayer-soft" "SWEEP;granlayer-sweep"
   list(GET pair 0 program)
   list(GET pair 1 title)
   execute_process(COMMAND "${${program}}" --help OUTPUT_VARIABLE help RESULT_VARIABLE code)
-  string(FIND "${docs}" "\n## ${title}\n" start)
-  if(start EQUAL -1)
-    string(APPEND failures "\n${DOCS} has no section '## ${title}'")
+  parameters_section("${docs}" "${title}" section failures)
+  if(section STREQUAL "")
     continue()
-  endif()
-  string(SUBSTRING "${docs}" ${start} -1 section)
-  string(SUBSTRING "${section}" 1 -1 rest)
-  string(FIND "${rest}" "\n## " end)
-  if(NOT end EQUAL -1)
-    string(SUBSTRING "${rest}" 0 ${end} section)
   endif()
   string(REGEX MATCHALL "--[a-z][-a-z0-9]*" flags "${help}")
   list(REMOVE_DUPLICATES flags)
