@@ -38,6 +38,8 @@
 #include "granlayer/collision/hard_sphere.hpp"
 #include "granlayer/collision/impact.hpp"
 #include "granlayer/collision/restitution.hpp"
+#include "granlayer/collision/rough_hard_sphere.hpp"
+#include "granlayer/collision/rough_impulse.hpp"
 #include "granlayer/collision/spring_dashpot.hpp"
 
 #include "granlayer/forcing/concepts.hpp"

@@ -3,6 +3,7 @@
 // parameters and the one running value it needs.
 #include <catch2/catch.hpp>
 
+#include "granlayer/collision/rough_hard_sphere.hpp"
 #include "granlayer/engine/event_driven.hpp"
 #include "granlayer/geometry/slab.hpp"
 
@@ -73,4 +74,24 @@ TEST_CASE("a collision rule without per-sphere state costs the engine no storage
   STATIC_REQUIRE(EventDrivenEngine<Slab<>, Tagged>::keeps_sphere_states);
   STATIC_REQUIRE(sizeof(EventDrivenEngine<Slab<>, Tagged>) ==
                  sizeof(Plain) + sizeof(std::vector<Tagging::sphere_state>));
+}
+
+namespace {
+struct Rough : HardSpherePolicies {
+  using collision = RoughHardSphereCollision<double>;
+};
+using RoughEngine = EventDrivenEngine<Slab<>, Rough>;
+}  // namespace
+
+TEST_CASE("spins are stored only for a rough rule, apart from what predictions read",
+          "[static][sizeof]") {
+  STATIC_REQUIRE_FALSE(Plain::spins);
+  STATIC_REQUIRE_FALSE(EventDrivenEngine<Slab<>, Tagged>::spins);
+  STATIC_REQUIRE(RoughEngine::spins);
+  // One rim velocity per sphere, in its own vector: the flight records the predictions and the
+  // queue read keep their size, and the smooth engine holds no spin at all.
+  STATIC_REQUIRE(sizeof(RoughSphereState) == 3 * sizeof(double));
+  STATIC_REQUIRE(sizeof(RoughEngine) == sizeof(Plain) + sizeof(std::vector<RoughSphereState>) +
+                                            sizeof(RoughHardSphereCollision<double>) -
+                                            sizeof(HardSphereCollision<double>));
 }

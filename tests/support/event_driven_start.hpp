@@ -22,7 +22,7 @@ struct ListPolicies : HardSpherePolicies {
 /// engine's own generator keeps its default seed: only forcings draw from it.
 template <class Policies, class G>
 EventDrivenEngine<G, Policies> thermal_start(const G& g, Index n, std::uint64_t seed,
-                                             HardSphereCollision<> rule = {},
+                                             typename Policies::collision rule = {},
                                              EventDrivenOptions options = {},
                                              double temperature = 1.0,
                                              typename Policies::plates plates = {},

@@ -31,7 +31,7 @@ PlateChange<double> bounce(const HardSphereCollision<>& rule, const Vec3<double>
                            const Vec3<double>& v, bool elastic = false) {
   return rule.plate(PlateImpact<double>{.normal = n, .velocity = v, .normal_speed = n.dot(v),
                                         .velocity_scale = 1,
-                                        .sphere = 0, .plate = 0, .elastic = elastic,
+                                        .sphere = 0, .plate = 0, .elastic = elastic, .least_rebound = 0,
                                         .state = none});
 }
 }  // namespace

@@ -15,9 +15,13 @@
 /// | `r.plate(PlateImpact)`   | `PlateChange<S>` | Δv of a sphere at a plate, in the plate's  |
 /// |                          |                  | frame, and the energy lost there           |
 /// | `r.validate()`           | —                | throws ParameterError naming a bad value   |
+/// | `r.rotational_energy(s)` | S (optional)     | kinetic energy of spin a state carries,    |
+/// |                          |                  | per unit mass (with `s.rim_velocity`, the  |
+/// |                          |                  | spin (σ/2) ω: the engine's spheres spin)   |
 /// The impacts (collision/impact.hpp) carry the normal, the relative velocity, the spheres'
-/// indices, the engine's elastic decision and the spheres' rule states, which `pair` and
-/// `plate` may change (they are called once per impact). Semantics: a pair's changes conserve
+/// indices, the engine's elastic decision, the spheres' rule states, which `pair` and `plate`
+/// may change (they are called once per impact), and at a plate the least rebound the engine
+/// will give (the resting rule), which a rule with friction caps its tangential impulse by. Semantics: a pair's changes conserve
 /// momentum, `lost` is the kinetic energy the impact took out (>= 0 up to rounding), and an
 /// impact marked elastic loses none.
 ///

@@ -74,6 +74,11 @@ struct PlateImpact {
   Index sphere;      ///< The sphere, in the caller's numbering.
   int plate;         ///< 0 the bottom plate, 1 the lid.
   bool elastic;      ///< The engine asks for an elastic collision (as for PairImpact).
+  /// The normal speed the engine will send the sphere off with at least, whatever the rule
+  /// answers (>= 0): the resting rule's hop on a plate under gravity or in motion, 0 at still
+  /// plates without gravity. A rule with friction takes the normal impulse it caps the
+  /// tangential one by from it.
+  S least_rebound;
   State& state;      ///< The sphere's rule state.
 };
 

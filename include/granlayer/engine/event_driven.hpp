@@ -116,6 +116,12 @@ class EventDrivenEngine {
                 "EventDrivenEngine: the collision policy must be an ImpulsiveCollision in double "
                 "precision (collision/concepts.hpp)");
   static constexpr bool keeps_sphere_states = !std::is_same_v<SphereState, NoSphereState>;
+  /// The rule gives spheres a spin (its state has a rim velocity u = (σ/2) ω, and the rule
+  /// says what rotational energy a state carries: collision/rough_hard_sphere.hpp).
+  static constexpr bool spins = requires(const Collision rule, SphereState state) {
+    { state.rim_velocity } -> std::convertible_to<Vec3<double>>;
+    { rule.rotational_energy(state) } -> std::convertible_to<double>;
+  };
   static_assert(ParticleEventQueue<Queue>);
   static_assert(EventNeighborScheme<Neighbors>);
   static constexpr bool has_gravity = BodyForce::acts;
@@ -130,6 +136,9 @@ class EventDrivenEngine {
   /// A dissipation policy that rescales every velocity at once (GlobalSink) gets a global
   /// velocity scale; other scenes store and compute nothing for it.
   static constexpr bool has_velocity_scale = dissipation_rescales_velocities<Dissipation>;
+  static_assert(!(has_velocity_scale && spins),
+                "a global sink keeps every collision elastic and smooth, so spins could never "
+                "change: a rough collision rule needs inelastic collisions");
   static_assert(!(has_velocity_scale && curved_plate_times),
                 "a rescaling sink keeps flights straight in internal time: it cannot be "
                 "combined with gravity or moving plates");
@@ -174,6 +183,7 @@ class EventDrivenEngine {
     }
     spheres_.assign(std::size_t(n), Sphere{});
     if constexpr (keeps_sphere_states) states_.assign(std::size_t(n), SphereState{});
+    const Matrix3X<double> start_spins = Checks::start_spins(*this, setup.angular_velocities, n);
     large_ = is_large(n);
     last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
     events_.assign(std::size_t(n), Event{});
@@ -185,6 +195,7 @@ class EventDrivenEngine {
       const Index i = user_of_slot_[std::size_t(k)];
       sphere(k).r = start.col(i);
       sphere(k).v = velocities.col(i);
+      if constexpr (spins) states_[std::size_t(k)].rim_velocity = start_spins.col(i);
       neighbors_.insert(k, sphere(k).r);
     }
     if constexpr (requires { neighbors_.finish_insertion(); }) neighbors_.finish_insertion();
@@ -245,6 +256,8 @@ class EventDrivenEngine {
     return probe_;
   }
 
+  /// The collision rule, with its parameters.
+  [[nodiscard]] const Collision& collision() const { return collision_; }
   /// The plates and the body force.
   [[nodiscard]] const Plates& plates() const { return plates_; }
   [[nodiscard]] const BodyForce& body_force() const { return gravity_; }
@@ -356,6 +369,26 @@ class EventDrivenEngine {
     for (std::size_t k = 0; k < states.size(); ++k) states[std::size_t(user_of_slot_[k])] = states_[k];
     return states;
   }
+  /// Angular velocities ω (1/time; current: spins change only at collisions), in the order
+  /// the spheres were given (rules that spin only).
+  [[nodiscard]] Matrix3X<double> angular_velocities() const
+    requires spins
+  {
+    Matrix3X<double> w(3, size());
+    const double per_rim_speed = 2 / geometry_.diameter;
+    for (Index k = 0; k < size(); ++k) {
+      w.col(user_of_slot_[std::size_t(k)]) = states_[std::size_t(k)].rim_velocity * per_rim_speed;
+    }
+    return w;
+  }
+  /// Σ I |ω|²/2 per unit mass: the spheres' rotational energy (0 when the rule does not spin).
+  [[nodiscard]] double rotational_energy() const {
+    double sum = 0;
+    if constexpr (spins) {
+      for (const SphereState& state : states_) sum += collision_.rotational_energy(state);
+    }
+    return sum;
+  }
   /// Velocities (current: velocities change only at events), in the order they were given.
   [[nodiscard]] Matrix3X<double> velocities() const {
     Matrix3X<double> v(3, size());
@@ -363,7 +396,7 @@ class EventDrivenEngine {
     return v;
   }
 
-  /// Σ |v|²/2 (unit mass), summed afresh: O(N).
+  /// Σ |v|²/2 (unit mass), summed afresh: O(N). Translation only: see rotational_energy().
   [[nodiscard]] double kinetic_energy() const { return 0.5 * scale() * scale() * squared_speed_sum(); }
   /// Σ v (unit mass).
   [[nodiscard]] Vec3<double> momentum() const {
@@ -459,6 +492,15 @@ class EventDrivenEngine {
     }
   }
   [[nodiscard]] const Sphere& sphere(Index i) const { return spheres_[std::size_t(i)]; }
+  // Rotational energy of the sphere in slot i, per unit mass (0 when the rule does not spin).
+  [[nodiscard]] double rotational_energy_of(Index i) const {
+    if constexpr (spins) {
+      return collision_.rotational_energy(states_[std::size_t(i)]);
+    } else {
+      (void)i;
+      return 0.0;
+    }
+  }
 
   // Where sphere i is now, and how fast it moves: its stored state is at its own local time.
   [[nodiscard]] Vec3<double> position_now(Index i) const {

@@ -113,6 +113,9 @@ struct EventDrivenSetup {
   G geometry;                    ///< The box: Slab or PeriodicBox, lengths in diameters.
   Matrix3X<double> positions;    ///< 3 × N centres; no two spheres may overlap.
   Matrix3X<double> velocities;   ///< 3 × N.
+  /// 3 × N angular velocities ω (1/time), for a rule whose spheres spin; left empty, they start
+  /// without spin.
+  Matrix3X<double> angular_velocities{};
   typename Policies::collision collision{};      ///< The collision rule and its parameters.
   EventDrivenOptions options{};                  ///< TC model, clock rebase, list skin.
   typename Policies::forcing forcing{};          ///< The energy input (NoForcing: none).

@@ -45,6 +45,26 @@ struct EventDrivenChecks {
     return start;
   }
 
+  // The starting rim velocities (σ/2) ω, 3 × n, from the set-up's angular velocities (none
+  // given: no spin). ParameterError for spins given to a rule that keeps none, of another
+  // size, or not finite.
+  static Matrix3X<double> start_spins(const E& e, const Matrix3X<double>& angular_velocities,
+                                      Index n) {
+    if (angular_velocities.size() == 0) return Matrix3X<double>::Zero(3, n);
+    if (!E::spins) {
+      throw ParameterError("angular_velocities",
+                           "granlayer: 'angular_velocities' given, but the collision rule keeps "
+                           "no spin (use a rough rule such as RoughHardSphereCollision)");
+    }
+    if (angular_velocities.cols() != n || !angular_velocities.allFinite()) {
+      throw ParameterError("angular_velocities",
+                           "granlayer: 'angular_velocities' must have one finite column per "
+                           "sphere (" + std::to_string(n) + "); it has " +
+                               std::to_string(angular_velocities.cols()));
+    }
+    return angular_velocities * (0.5 * e.geometry_.diameter);
+  }
+
   // Overlapping spheres have no hard-sphere dynamics: refuse them rather than run garbage.
   static void refuse_overlapping_start(const E& e) {
     const double overlap = largest_overlap(e);

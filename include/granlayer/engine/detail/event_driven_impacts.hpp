@@ -119,16 +119,19 @@ struct EventDrivenImpacts {
     s.r.z() = (plate == 0 ? e.geometry_.z_min() : e.geometry_.z_max()) + offset;
     const double normal = plate == 0 ? 1.0 : -1.0;
     const Vec3<double> before = s.v;
-    // The rule works in the plate's frame (its velocity change is the same in the box's).
-    const Vec3<double> relative(before.x(), before.y(), before.z() - plate_speed);
-    const PlateChange<double> change = ask_rule_at_plate(e, i, plate, relative, 1.0);
-    // The relative normal speed after the collision, >= 0.
-    const double restituted = std::max(normal * (relative.z() + change.velocity.z()), 0.0);
+    const double spin_before = e.rotational_energy_of(i);
     // The acceleration pressing the sphere on the plate: gravity and the plate's own.
     const double pressing = (g + plate_acceleration) * normal;
     const double hop = 0.5 * pressing * e.options_.tc_duration;
+    // The rule works in the plate's frame (its velocity change is the same in the box's).
+    const Vec3<double> relative(before.x(), before.y(), before.z() - plate_speed);
+    const PlateChange<double> change =
+        ask_rule_at_plate(e, i, plate, relative, 1.0, std::max(hop, 0.0));
+    // The relative normal speed after the collision, >= 0.
+    const double restituted = std::max(normal * (relative.z() + change.velocity.z()), 0.0);
     double rebound = restituted;
-    if (rebound < hop) {
+    const bool lifted = rebound < hop;
+    if (lifted) {
       rebound = hop;
       ++e.counts_.lifted;
     }
@@ -139,7 +142,12 @@ struct EventDrivenImpacts {
     e.accounts_.injected += plate_speed * (s.v.z() - before.z());
     e.accounts_.dissipated += change.lost;
     e.accounts_.lifted += 0.5 * (rebound * rebound - restituted * restituted);
-    finish_plate_collision(e, i, plate, before);
+    // A lifted sphere's hop already keeps it off the plate for about tc: its landing is not
+    // made elastic by the TC model, so a resting sphere feels the plate's friction at every
+    // hop (the hop lasts tc to rounding, which would otherwise make every other one elastic).
+    const double tc_mark = e.last_collision_[std::size_t(i)];
+    finish_plate_collision(e, i, plate, before, e.rotational_energy_of(i) - spin_before);
+    if (lifted) e.last_collision_[std::size_t(i)] = tc_mark;
   }
 
   static void hit_plate_now(E& e, Index i, int plate)
@@ -150,20 +158,23 @@ struct EventDrivenImpacts {
     Sphere& s = e.sphere(i);
     s.r.z() = plate == 0 ? e.geometry_.z_min() : e.geometry_.z_max();
     const Vec3<double> before = s.v;
+    const double spin_before = e.rotational_energy_of(i);
     const double f = e.scale();
-    const PlateChange<double> change = ask_rule_at_plate(e, i, plate, before, f);
+    const PlateChange<double> change = ask_rule_at_plate(e, i, plate, before, f, 0.0);
     s.v += change.velocity;
     if constexpr (E::keeps_energy_accounts) e.accounts_.dissipated += f * f * change.lost;
-    finish_plate_collision(e, i, plate, before);
+    finish_plate_collision(e, i, plate, before, e.rotational_energy_of(i) - spin_before);
   }
 
   // The collision rule's answer for sphere i at `plate`, moving at `velocity` relative to it
-  // (stored units, `scale` the velocity scale). Plate collisions take part in the TC model:
+  // (stored units, `scale` the velocity scale), to be sent off at least at `least_rebound`
+  // (the resting rule's hop). Plate collisions take part in the TC model:
   // without them a sphere pressed between a plate and its neighbours collapses, its collisions
   // crowding towards a time the clock never passes.
   GRANLAYER_INLINE static PlateChange<double> ask_rule_at_plate(E& e, Index i, int plate,
                                                                 const Vec3<double>& velocity,
-                                                                double scale) {
+                                                                double scale,
+                                                                double least_rebound) {
     const double normal = plate == 0 ? 1.0 : -1.0;
     return e.collision_.plate(PlateImpact<double, SphereState>{
         .normal = Vec3<double>(0, 0, normal),
@@ -173,13 +184,16 @@ struct EventDrivenImpacts {
         .sphere = e.user_of_slot_[std::size_t(i)],
         .plate = plate,
         .elastic = Dissipation::elastic_collisions || e.within_tc(i),
+        .least_rebound = least_rebound,
         .state = e.state_of(i)});
   }
 
   // What every plate collision ends with, still or moving plate alike, once sphere i's velocity
-  // has changed from `before` (stored units): the observer and the probe told, the sphere's
-  // bookkeeping, the forcing's hook, and its next event.
-  static void finish_plate_collision(E& e, Index i, int plate, const Vec3<double>& before) {
+  // has changed from `before` (stored units) and its rotational energy by `spin_gain` (real
+  // units; 0 without spins): the observer and the probe told, the sphere's bookkeeping, the
+  // forcing's hook, and its next event.
+  static void finish_plate_collision(E& e, Index i, int plate, const Vec3<double>& before,
+                                     double spin_gain) {
     Sphere& s = e.sphere(i);
     e.last_collision_[std::size_t(i)] = e.clock_;
     const double f = e.scale();
@@ -188,8 +202,8 @@ struct EventDrivenImpacts {
       e.observer_.plate_collided(plate, (s.v.z() - before.z()) * f);
     }
     if constexpr (E::probing) {
-      e.probe_.add_plate_work(s.r, plate,
-                              0.5 * f * f * (s.v.squaredNorm() - before.squaredNorm()));
+      e.probe_.add_plate_work(
+          s.r, plate, 0.5 * f * f * (s.v.squaredNorm() - before.squaredNorm()) + spin_gain);
     }
     ++s.counter;
     s.last_partner = -1;
