@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "granlayer/collision/rough_hard_sphere.hpp"
 #include "granlayer/dissipation/global_sink.hpp"
 #include "granlayer/engine/event_driven.hpp"
 #include "granlayer/forcing/hot_wall.hpp"
@@ -49,6 +50,22 @@ using GlobalKickSink = Driven<GlobalKick, GlobalSink>;
 using LocalKickSink = Driven<LocalKick, GlobalSink>;
 using HotWallSink = Driven<HotWall, GlobalSink>;
 using GlobalKickInelastic = Driven<GlobalKick, InelasticCollisions>;
+// The same scene with rough spheres (β = β_w = 0, e = e_w = 0.9): the cost of a spin per sphere
+// and of the tangential impulse, read as a ratio to GlobalKickInelastic.
+struct GlobalKickRough : GlobalKickInelastic {
+  using collision = RoughHardSphereCollision<double>;
+};
+
+template <class Policies>
+typename Policies::collision benchmark_rule() {
+  if constexpr (std::is_same_v<Policies, GlobalKickRough>) {
+    return {.restitution = 0.9, .wall_restitution = 0.9, .tangential_restitution = 0,
+            .wall_tangential_restitution = 0};
+  } else {
+    constexpr bool inelastic = std::is_same_v<Policies, GlobalKickInelastic>;
+    return {inelastic ? 0.9 : 1.0, inelastic ? 0.9 : 1.0};
+  }
+}
 
 template <class Forcing>
 Forcing paper_forcing() {
@@ -62,14 +79,14 @@ std::unique_ptr<EventDrivenEngine<Slab<>, Policies>> melted_slab(Index n, double
   const Matrix3X<double> r = lattice_placement(slab, n, random);
   Matrix3X<double> v(3, n);
   thermal_velocities(v, 1.0, random);
-  constexpr bool inelastic = std::is_same_v<Policies, GlobalKickInelastic>;
-  const HardSphereCollision<> rule{inelastic ? 0.9 : 1.0, inelastic ? 0.9 : 1.0};
+  constexpr bool inelastic = !std::is_same_v<typename Policies::dissipation, GlobalSink> &&
+                             !std::is_same_v<typename Policies::forcing, NoForcing>;
   using Engine = EventDrivenEngine<Slab<>, Policies>;
   auto engine = std::make_unique<Engine>(
       typename Engine::Setup{.geometry = slab,
                              .positions = r,
                              .velocities = v,
-                             .collision = rule,
+                             .collision = benchmark_rule<Policies>(),
                              .options = {.tc_duration = inelastic ? 1e-6 : 0.0},
                              .forcing = paper_forcing<typename Policies::forcing>()});
   engine->run_collisions(20 * n);
@@ -119,6 +136,7 @@ BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, GlobalKickSink)->Unit(benchmark::kMil
 BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, LocalKickSink)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, HotWallSink)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, GlobalKickInelastic)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, GlobalKickRough)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_SizeLadder, Cells)
     ->ArgsProduct({benchmark::CreateRange(512, 131072, 4), {60, 75}})
     ->Unit(benchmark::kMillisecond);

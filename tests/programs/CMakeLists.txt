@@ -49,6 +49,15 @@ set_tests_properties(runner.hard.refuses_sink_without_forcing PROPERTIES
   PASS_REGULAR_EXPRESSION "needs a --forcing")
 set_tests_properties(runner.hard.refuses_hot_wall_without_plates PROPERTIES
   PASS_REGULAR_EXPRESSION "needs plates")
+# Rough spheres: kicked in the slab (constant beta) and in the periodic box (Walton's model),
+# reporting the spins' temperature and energy.
+add_test(NAME runner.hard.rough_kicked COMMAND granlayer-hard --n 300 --density 0.7 --e 0.9
+  --beta 0 --beta-wall 0.4 --forcing global-kick --collisions 20000 --json)
+add_test(NAME runner.hard.rough_walton_periodic COMMAND granlayer-hard --n 300 --density 0.5
+  --geometry periodic --e 0.9 --beta 0.5 --mu 0.2 --forcing local-kick --collisions 20000 --json)
+set_tests_properties(runner.hard.rough_kicked runner.hard.rough_walton_periodic PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"max_overlap\": 0[,.e].*\"beta\": 0[.0-9]*, .*\"inertia\": 0\\.4, \"temperature_rotational\": [0-9][^,]*, \"energy_rotational\": [0-9]"
+  LABELS runner)
 # The vibrated layer with hard spheres (both neighbour schemes): it runs, keeps the spheres
 # apart and between the plates, and reports granlayer-soft's fields.
 set(hard_vibrated --forcing vibrated --n 300 --density 0.6 --e 0.869 --e-wall 0.905
@@ -73,6 +82,12 @@ add_test(NAME runner.hard.vibrated_resume
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/vibrated_resume
     -P ${CMAKE_CURRENT_SOURCE_DIR}/vibrated_resume.cmake)
 set_tests_properties(runner.hard.vibrated_resume PROPERTIES LABELS runner)
+# The same with rough spheres in Walton's model: the spins are in the checkpoint and the frames.
+add_test(NAME runner.hard.vibrated_rough_resume
+  COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/vibrated_rough_resume "-DROUGH=--beta;0.2;--mu;0.3"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/vibrated_resume.cmake)
+set_tests_properties(runner.hard.vibrated_rough_resume PROPERTIES LABELS runner)
 add_test(NAME runner.hard.checkpoint_resume
   COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard> -DKIND=hard
     -DOTHER_RUNNER=$<TARGET_FILE:granlayer-soft> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/checkpoint_hard

@@ -110,6 +110,26 @@ refusal(hard_e_wall_zero HARD "--e-wall: value 0 is outside \\(0, 1\\]" ${hd} --
 refusal(hard_e_wall_above_one HARD "--e-wall: value 1\\.01 is outside \\(0, 1\\]" ${hd} --e-wall 1.01)
 refusal(hard_e_wall_periodic HARD "--e-wall 0\\.8 needs plates[^\n]*--geometry slab"
   ${h} --density 0.5 --geometry periodic --e 0.9 --e-wall 0.8)
+# Rough spheres: the tangential restitutions, frictions and inertia by range; the flags that
+# describe spins without a rough --beta, wall values without plates, and a rough sink.
+refusal(hard_beta_above_one HARD "--beta: value 1\\.5 is outside \\[-1, 1\\]" ${hd} --beta 1.5)
+refusal(hard_beta_nan HARD "--beta: value nan is outside \\[-1, 1\\]" ${hd} --beta nan)
+refusal(hard_beta_wall_below HARD "--beta-wall: value -1\\.2 is outside \\[-1, 1\\]" ${hd} --beta-wall -1.2)
+refusal(hard_mu_negative HARD "--mu: value -0\\.1 is outside \\[0, 1000000\\]" ${hd} --beta 0 --mu -0.1)
+refusal(hard_mu_wall_inf HARD "--mu-wall: value inf is outside \\[0, 1000000\\]" ${hd} --beta 0 --mu-wall inf)
+refusal(hard_inertia_above HARD "--inertia: value 0\\.7 is outside \\(0, 0\\.666" ${hd} --beta 0 --inertia 0.7)
+refusal(hard_inertia_zero HARD "--inertia: value 0 is outside \\(0, 0\\.666" ${hd} --beta 0 --inertia 0)
+refusal(hard_mu_smooth HARD "--mu describes rough spheres; allowed only with --beta or --beta-wall above -1"
+  ${hd} --mu 0.3)
+refusal(hard_inertia_smooth HARD "--inertia describes rough spheres" ${hd} --inertia 0.5)
+refusal(hard_beta_wall_periodic HARD "--beta-wall needs plates[^\n]*--geometry slab"
+  ${h} --density 0.5 --geometry periodic --beta 0.2 --beta-wall 0)
+refusal(hard_mu_wall_periodic HARD "--mu-wall needs plates[^\n]*--geometry slab"
+  ${h} --density 0.5 --geometry periodic --beta 0.2 --mu 0.1 --mu-wall 0.3)
+refusal(hard_rough_sink HARD "--beta 0\\.2, --beta-wall 0\\.2: the global sink keeps collisions elastic and smooth"
+  ${hd} --beta 0.2 --forcing global-kick --dissipation global-sink)
+refusal(hard_rough_elastic_forced HARD "--forcing global-kick with elastic collisions and no sink heats without bound"
+  ${hd} --beta 1 --forcing global-kick)
 refusal(hard_forcing_without_dissipation HARD
   "--forcing global-kick with elastic collisions and no sink heats without bound; give --e < 1"
   ${hd} --forcing global-kick)

@@ -1,13 +1,15 @@
 # A vibrated hard-sphere run (granlayer-hard --forcing vibrated) stopped half-way and resumed for
 # the rest ends in the uninterrupted run's state and trajectory, byte for byte: the plates'
-# phase, the probe and the time-averaged temperatures are in the checkpoint. Run by ctest:
-#   cmake -DRUNNER=<granlayer-hard> -DWORK_DIR=<dir> -P vibrated_resume.cmake
+# phase, the probe and the time-averaged temperatures are in the checkpoint. With ROUGH (the
+# flags of rough spheres), the spins too, and the frames carry them (OVITO's `omega`). Run by
+# ctest:
+#   cmake -DRUNNER=<granlayer-hard> -DWORK_DIR=<dir> [-DROUGH=<flags>] -P vibrated_resume.cmake
 include("${CMAKE_CURRENT_LIST_DIR}/sweep_helpers.cmake")
 
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 set(w "${WORK_DIR}")
-set(scene --forcing vibrated --n 400 --density 0.6 --e 0.869 --e-wall 0.905 --settle 0.02)
+set(scene --forcing vibrated --n 400 --density 0.6 --e 0.869 --e-wall 0.905 --settle 0.02 ${ROUGH})
 set(collisions 60000)
 
 run_command("${RUNNER}" ${scene} --collisions ${collisions} --json --quiet
@@ -47,4 +49,12 @@ if(NOT reference STREQUAL halves)
 endif()
 if(NOT resumed_json MATCHES "\"temperature_horizontal_si\": [0-9]")
   message(FATAL_ERROR "the resumed vibrated run reports no temperature:\n${resumed_json}")
+endif()
+if(ROUGH)
+  if(NOT reference MATCHES "Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:")
+    message(FATAL_ERROR "the rough run's frames carry no angular velocities (omega)")
+  endif()
+  if(NOT resumed_json MATCHES "\"temperature_rotational_si\": [0-9]")
+    message(FATAL_ERROR "the resumed rough run reports no rotational temperature:\n${resumed_json}")
+  endif()
 endif()

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,32 @@ std::string vibrated_fields(const HardResults& r, const HardScene& scene) {
   return text;
 }
 
+// A number as JSON, or null when there is none.
+std::string number_or_null(const std::optional<double>& value) {
+  if (!value) return "null";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", *value);
+  return text;
+}
+
+// The rough spheres' parameters and spins (null for smooth scenes), each followed by ", ".
+std::string rough_fields(const HardResults& r, const HardScene& scene) {
+  const bool rough = scene.rough();
+  const auto given = [&](const std::optional<double>& value) {
+    return rough ? value : std::optional<double>();
+  };
+  return "\"beta\": " + number_or_null(scene.beta) + ", \"beta_wall\": " +
+         number_or_null(scene.wall_tangential_restitution()) + ", \"mu\": " +
+         number_or_null(given(scene.mu)) + ", \"mu_wall\": " + number_or_null(given(scene.mu_wall)) +
+         ", \"inertia\": " + number_or_null(given(scene.inertia)) +
+         ", \"temperature_rotational\": " + number_or_null(r.temperature_rotational) +
+         ", \"energy_rotational\": " + number_or_null(r.energy_rotational) +
+         (scene.vibrated() ? ", \"temperature_rotational_si\": " +
+                                 number_or_null(r.temperature_rotational_si)
+                           : std::string()) +
+         ", ";
+}
+
 // The virial's P_zz as JSON: null under gravity, where the pressure observer takes v_z as
 // constant between a sphere's events (the lateral pressure and the plates' one stay exact).
 std::string normal_virial(const HardResults& r, const HardScene& scene) {
@@ -85,7 +112,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         "\"forcing\": \"%s\", \"dissipation\": \"%s\", \"kick\": %.10g, "
         "\"kicks_per_collision\": %.10g, \"power_in\": %.10g, \"power_out\": %.10g, "
         "\"momentum\": [%.10g, %.10g, %.10g], \"velocity_kurtosis_horizontal\": %.6g, "
-        "\"velocity_kurtosis_vertical\": %.6g, %s%s}\n",
+        "\"velocity_kurtosis_vertical\": %.6g, %s%s%s}\n",
         r.n, r.density, scene.geometry.c_str(), scene.height, scene.e,
         scene.e_wall.value_or(scene.e), static_cast<unsigned long long>(scene.seed),
         scene.neighbors.c_str(), scene.skin,
@@ -101,7 +128,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
         r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical, vibrated_fields(r, scene).c_str(),
-        record.c_str());
+        rough_fields(r, scene).c_str(), record.c_str());
     return;
   }
   std::printf("N = %td, rho = %.4f (%s), e = %.3g\n", r.n, r.density, scene.geometry.c_str(), scene.e);
@@ -116,6 +143,11 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
               r.energy_drift, r.max_overlap);
   std::printf("velocity kurtosis: horizontal %.4g, vertical %.4g (Maxwellian: 3)\n",
               r.kurtosis_horizontal, r.kurtosis_vertical);
+  if (r.temperature_rotational) {
+    std::printf("rough (beta %.3g, beta_wall %.3g): T_rot = %.6g, rotational energy %.6g\n",
+                scene.beta, scene.wall_tangential_restitution(), *r.temperature_rotational,
+                *r.energy_rotational);
+  }
   std::printf("P_xy/T = %.5g +- %.2g, P_N/T = %.5g (virial %s), Psi8 = %.4f +- %.4f\n",
               r.pressure_lateral, r.pressure_lateral_error, r.pressure_normal,
               normal_virial(r, scene).c_str(), r.psi8, r.psi8_error);
@@ -159,6 +191,23 @@ int main(int argc, char** argv) {
       ->check(above_zero_up_to(1.0));
   app.add_option("--e-wall", scene.e_wall, "sphere-plate restitution, (0, 1]; default: e")
       ->check(above_zero_up_to(1.0));
+  app.add_option("--beta", scene.beta,
+                 "sphere-sphere tangential restitution, [-1, 1]: -1 smooth (no spin), 1 perfectly "
+                 "rough; above -1 the spheres spin; default -1")
+      ->check(programs::within(-1.0, 1.0));
+  app.add_option("--beta-wall", scene.beta_wall,
+                 "sphere-plate tangential restitution, [-1, 1]; default: beta")
+      ->check(programs::within(-1.0, 1.0));
+  app.add_option("--mu", scene.mu,
+                 "sphere-sphere Coulomb friction, [0, 1e6]: given, Walton's model (sticking with "
+                 "beta, sliding above mu times the normal impulse); default: none (constant beta)")
+      ->check(programs::within(0.0, 1e6));
+  app.add_option("--mu-wall", scene.mu_wall, "sphere-plate Coulomb friction, [0, 1e6]; default: mu")
+      ->check(programs::within(0.0, 1e6));
+  app.add_option("--inertia", scene.inertia,
+                 "moment of inertia I = q m sigma^2 / 4 of rough spheres: q in (0, 2/3]; default "
+                 "0.4 (solid sphere)")
+      ->check(above_zero_up_to(2.0 / 3.0));
   app.add_option("--equilibrate", scene.equilibrate,
                  "sphere-sphere collisions before measuring; default 20 N")
       ->transform(programs::whole_number())
@@ -236,7 +285,7 @@ int main(int argc, char** argv) {
       {.counted = "sphere-sphere collisions",
        .example_count = "5e6",
        .resume_length = "--collisions then counts the collisions still to measure",
-       .frame_fields = "positions, velocities, |psi8_i|",
+       .frame_fields = "positions, velocities (rough: angular velocities), |psi8_i|",
        .every_default = "N"},
       {"--json", "--snapshot", "--fields", "--collisions"});
   CLI11_PARSE(app, argc, argv);

@@ -44,6 +44,7 @@
 #include <granlayer/checkpoint/checkpoint_file.hpp>
 #include <granlayer/checkpoint/state_archive.hpp>
 #include <granlayer/core/version.hpp>
+#include <granlayer/collision/rough_hard_sphere.hpp>
 #include <granlayer/dissipation/global_sink.hpp>
 #include <granlayer/engine/event_driven.hpp>
 #include <granlayer/forcing/hot_wall.hpp>
@@ -108,8 +109,34 @@ struct HardScene {
   std::optional<double> settle;       // simulated seconds before measuring, instead of --equilibrate
   std::optional<double> time;         // simulated seconds measured, instead of --collisions
   std::optional<double> bin;          // σ: the maps' bin size (default 0.25)
+  // Rough spheres (collision/rough_hard_sphere.hpp): β, β_w (default β), μ and μ_w (given:
+  // Walton's model; μ_w defaults to μ), the inertia factor q (default 2/5).
+  double beta = -1;
+  std::optional<double> beta_wall;
+  std::optional<double> mu;
+  std::optional<double> mu_wall;
+  std::optional<double> inertia;
 
   [[nodiscard]] double wall_restitution() const { return e_wall.value_or(e); }
+  [[nodiscard]] double wall_tangential_restitution() const { return beta_wall.value_or(beta); }
+  /// Spheres spin: a tangential restitution above −1 between spheres or at the plates.
+  [[nodiscard]] bool rough() const { return beta > -1 || wall_tangential_restitution() > -1; }
+  [[nodiscard]] RoughHardSphereCollision<double> rough_rule() const {
+    constexpr double no_cap = std::numeric_limits<double>::infinity();
+    return {.restitution = e,
+            .wall_restitution = wall_restitution(),
+            .tangential_restitution = beta,
+            .wall_tangential_restitution = wall_tangential_restitution(),
+            .friction = mu.value_or(no_cap),
+            .wall_friction = mu_wall.value_or(mu.value_or(no_cap)),
+            .inertia = inertia.value_or(0.4)};
+  }
+  /// Collisions take energy out: e < 1 or |β| < 1 between spheres, or (plates) at the plates.
+  [[nodiscard]] bool dissipates(bool plates) const {
+    const bool pairs = e < 1 || (rough() && std::abs(beta) < 1);
+    const bool walls = wall_restitution() < 1 || (rough() && std::abs(wall_tangential_restitution()) < 1);
+    return pairs || (plates && walls);
+  }
   [[nodiscard]] bool vibrated() const { return forcing == "vibrated"; }
   /// g in σ/s² and the plates in σ and Hz (vibrated scenes).
   [[nodiscard]] double gravity_in_diameters() const {
@@ -127,7 +154,7 @@ struct HardScene {
     archive(n, side, density, height, e, e_wall, equilibrate, collisions, equilibrate_per_sphere,
             collisions_per_sphere, seed, geometry, neighbors, skin, tc, forcing, dissipation, kick,
             kicks_per_collision, sample_every, frequency, gamma_accel, gravity, diameter, settle,
-            time, bin);
+            time, bin, beta, beta_wall, mu, mu_wall, inertia);
   }
 };
 
@@ -141,6 +168,9 @@ struct HardResults {
   double energy_drift = 0;
   double max_overlap = 0;
   Temperature temperature;
+  // Rough scenes: I⟨|ω − Ω|²⟩/3 and Σ I|ω|²/2 at the end (run units), and (vibrated) the time
+  // average of the former in m²/s².
+  std::optional<double> temperature_rotational, energy_rotational, temperature_rotational_si;
   double pressure_lateral = 0, pressure_lateral_error = 0, pressure_normal = 0,
          pressure_normal_virial = 0;
   double psi8 = 0, psi8_error = 0;
@@ -225,6 +255,13 @@ inline std::vector<SceneEntry> scene_entries(const HardScene& s) {
   optional_number("settle", s.settle);
   optional_number("time", s.time);
   optional_number("bin", s.bin);
+  if (s.rough()) {
+    entries.push_back({"beta", number(s.beta), false});
+    entries.push_back({"beta-wall", number(s.wall_tangential_restitution()), false});
+    optional_number("mu", s.mu);
+    optional_number("mu-wall", s.mu_wall);
+    optional_number("inertia", s.inertia);
+  }
   return entries;
 }
 
@@ -237,8 +274,9 @@ inline std::string scene_toml(const HardScene& s) {
   return toml;
 }
 
-template <class Neighbors, class Forcing, class Dissipation>
+template <class Neighbors, class Forcing, class Dissipation, class Collision = HardSphereCollision<>>
 struct Measured : HardSpherePolicies {
+  using collision = Collision;
   using neighbors = Neighbors;
   using forcing = Forcing;
   using dissipation = Dissipation;
@@ -246,8 +284,8 @@ struct Measured : HardSpherePolicies {
 };
 
 // The vibrated layer: plates vibrated together under gravity, the plates' work mapped.
-template <class Neighbors>
-struct Vibrated : Measured<Neighbors, NoForcing, InelasticCollisions> {
+template <class Neighbors, class Collision = HardSphereCollision<>>
+struct Vibrated : Measured<Neighbors, NoForcing, InelasticCollisions, Collision> {
   using plates = VibratedPlates<double>;
   using body_force = Gravity<double>;
   using probe = PlateWorkMap<double>;
@@ -262,6 +300,13 @@ inline double kick_size(const HardScene& scene) {
 // What every event-driven forcing is made from (forcing/make_forcing.hpp).
 inline KickOptions kick_options(const HardScene& scene) {
   return {.kick = kick_size(scene), .per_collision = scene.kicks_per_collision};
+}
+
+// T/m at the start: 1, or (vibrated) granlayer-soft's start in m²/s², in σ²/s².
+inline double start_temperature(const HardScene& scene) {
+  if (!scene.vibrated()) return 1.0;
+  const double diameter_m = scene.diameter.value_or(default_diameter);
+  return vibrated_start_temperature / (diameter_m * diameter_m);
 }
 
 inline long collision_count(long given, double per_sphere, Index n) {
@@ -283,14 +328,22 @@ struct Measurement {
   double plate_work = 0, lifted = 0;
   std::optional<LayerFields<double>> fields;  // the snapshots' maps
   std::vector<double> map_work;               // per bin: both plates' work per unit area
+  BlockAverage temperature_rot;               // rough vibrated scenes (σ²/s²)
 
   template <class Archive>
   void visit_state(Archive& archive) {
     archive(measuring, sample_interval, e0, c0, start_time, psi8, lateral, normal, normal_plate,
             kurtosis_h, kurtosis_v, injected, dissipated, trajectory, temperature_h,
-            temperature_v, plate_work, lifted, fields, map_work);
+            temperature_v, plate_work, lifted, fields, map_work, temperature_rot);
   }
 };
+
+// I⟨|ω − Ω|²⟩/3 of a rough engine's spheres now (run units).
+template <class Engine>
+double rotational_temperature_of(const Engine& engine) {
+  return rotational_temperature(engine.angular_velocities(), engine.collision().inertia,
+                                engine.geometry().diameter);
+}
 
 template <class Policies, class G>
 HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control,
@@ -312,19 +365,26 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     Random random(scene.seed);
     const Matrix3X<double> r = lattice_placement(geometry, n, random);
     Matrix3X<double> v(3, n);
-    // Vibrated: T/m in σ²/s² from granlayer-soft's start in m²/s².
-    const double diameter_m = scene.diameter.value_or(default_diameter);
-    thermal_velocities(v, vibrated ? vibrated_start_temperature / (diameter_m * diameter_m) : 1.0,
-                       random);
+    thermal_velocities(v, start_temperature(scene), random);
     // The scene is resolved (see resolve()): counts, e_wall and tc are explicit.
-    const HardSphereCollision<> collision{.restitution = scene.e,
-                                          .wall_restitution = scene.wall_restitution()};
+    typename Policies::collision collision;
+    // Rough spheres start with their spins at the translational temperature (equipartition).
+    Matrix3X<double> spins;
+    if constexpr (Engine::spins) {
+      collision = scene.rough_rule();
+      spins.resize(3, n);
+      const double moment = collision.inertia * geometry.diameter * geometry.diameter / 4;
+      thermal_velocities(spins, start_temperature(scene) / moment, random);
+    } else {
+      collision = {.restitution = scene.e, .wall_restitution = scene.wall_restitution()};
+    }
     const EventDrivenOptions options{.tc_duration = scene.tc, .skin = scene.skin};
     if constexpr (vibrated) {
       engine.emplace(typename Engine::Setup{
           .geometry = geometry,
           .positions = r,
           .velocities = v,
+          .angular_velocities = spins,
           .collision = collision,
           .options = options,
           .plates = scene.plates_in_diameters(),
@@ -335,6 +395,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       engine.emplace(typename Engine::Setup{.geometry = geometry,
                                             .positions = r,
                                             .velocities = v,
+                                            .angular_velocities = spins,
                                             .collision = collision,
                                             .options = options,
                                             .forcing = make_forcing<Forcing>(kick_options(scene)),
@@ -364,8 +425,9 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
                               .positions = engine->positions()};
     psi8.measure(frame.positions);
     frame.set_box(geometry)
-        .add_vector("velocity", engine->velocities())
-        .add_scalar("psi8", magnitudes(psi8.per_particle()));
+        .add_vector("velocity", engine->velocities());
+    if constexpr (Engine::spins) frame.add_vector("angular_velocity", engine->angular_velocities());
+    frame.add_scalar("psi8", magnitudes(psi8.per_particle()));
     // The plates' offset z_b, in σ (vibrated scenes), as granlayer-soft's frames give it.
     if constexpr (vibrated) frame.add_metadata("bottom_plate", engine->plate_offset());
     trajectory->write(frame, collisions);
@@ -426,7 +488,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       m.fields.emplace(bins);
       m.map_work.assign(std::size_t(bins.count()), 0.0);
     }
-    m.e0 = engine->kinetic_energy();
+    m.e0 = engine->kinetic_energy() + engine->rotational_energy();
     m.c0 = done;
     m.start_time = engine->time();
   }
@@ -477,6 +539,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     if constexpr (vibrated) {
       m.temperature_h.add(temperature.horizontal);
       m.temperature_v.add(temperature.vertical);
+      if constexpr (Engine::spins) m.temperature_rot.add(rotational_temperature_of(*engine));
       m.lifted += engine->energy_accounts().lifted;
       const auto& probe = engine->probe();
       m.plate_work += probe.totals().work(0) + probe.totals().work(1);
@@ -514,7 +577,12 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   out.process_collisions = engine->counts().collisions - process_c0;
   out.counts = engine->counts();
   out.sim_time = engine->time();
-  out.energy_drift = m.measuring ? engine->kinetic_energy() / m.e0 - 1 : 0;
+  out.energy_drift =
+      m.measuring ? (engine->kinetic_energy() + engine->rotational_energy()) / m.e0 - 1 : 0;
+  if constexpr (Engine::spins) {
+    out.temperature_rotational = rotational_temperature_of(*engine);
+    out.energy_rotational = engine->rotational_energy();
+  }
   out.max_overlap = engine->largest_overlap();
   out.temperature = granular_temperature(engine->velocities());
   out.pressure_lateral = m.lateral.mean();
@@ -534,6 +602,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     out.amplitude = engine->plates().amplitude * d;
     out.temperature_horizontal_si = m.temperature_h.mean() * d * d;
     out.temperature_vertical_si = m.temperature_v.mean() * d * d;
+    if constexpr (Engine::spins) out.temperature_rotational_si = m.temperature_rot.mean() * d * d;
     out.measured_time = span;
     if (m.measuring && span > 0) {
       out.power_in_per_mass = m.plate_work / span * d * d;
@@ -561,34 +630,46 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   return out;
 }
 
-template <class Neighbors, class Dissipation, class G>
+template <class Neighbors, class Dissipation, class Collision, class G>
 HardResults dispatch_forcing(const G& geometry, Index n, const HardScene& scene, RunControl& control,
                              const CheckpointContents* resumed) {
-  if (scene.forcing == "global-kick") return run<Measured<Neighbors, GlobalKick, Dissipation>>(geometry, n, scene, control, resumed);
-  if (scene.forcing == "local-kick") return run<Measured<Neighbors, LocalKick, Dissipation>>(geometry, n, scene, control, resumed);
+  if (scene.forcing == "global-kick") return run<Measured<Neighbors, GlobalKick, Dissipation, Collision>>(geometry, n, scene, control, resumed);
+  if (scene.forcing == "local-kick") return run<Measured<Neighbors, LocalKick, Dissipation, Collision>>(geometry, n, scene, control, resumed);
   if constexpr (PlateGeometry<G>) {
-    if (scene.forcing == "hot-wall") return run<Measured<Neighbors, HotWall, Dissipation>>(geometry, n, scene, control, resumed);
+    if (scene.forcing == "hot-wall") return run<Measured<Neighbors, HotWall, Dissipation, Collision>>(geometry, n, scene, control, resumed);
   }
   throw ParameterError("forcing", "unsupported --forcing " + scene.forcing);
 }
 
-template <class Neighbors, class G>
+template <class Neighbors, class Collision, class G>
 HardResults dispatch_neighbors(const G& geometry, Index n, const HardScene& scene, RunControl& control,
                                const CheckpointContents* resumed) {
   if constexpr (PlateGeometry<G>) {
-    if (scene.vibrated()) return run<Vibrated<Neighbors>>(geometry, n, scene, control, resumed);
+    if (scene.vibrated()) return run<Vibrated<Neighbors, Collision>>(geometry, n, scene, control, resumed);
   }
-  if (scene.forcing == "none") return run<Measured<Neighbors, NoForcing, InelasticCollisions>>(geometry, n, scene, control, resumed);
-  if (scene.dissipation == "global-sink") return dispatch_forcing<Neighbors, GlobalSink>(geometry, n, scene, control, resumed);
-  return dispatch_forcing<Neighbors, InelasticCollisions>(geometry, n, scene, control, resumed);
+  if (scene.forcing == "none") return run<Measured<Neighbors, NoForcing, InelasticCollisions, Collision>>(geometry, n, scene, control, resumed);
+  // A global sink keeps collisions elastic and smooth: rough scenes are refused with it
+  // (check_combination), and the engine refuses the pair at compile time.
+  if constexpr (std::is_same_v<Collision, HardSphereCollision<>>) {
+    if (scene.dissipation == "global-sink") return dispatch_forcing<Neighbors, GlobalSink, Collision>(geometry, n, scene, control, resumed);
+  }
+  return dispatch_forcing<Neighbors, InelasticCollisions, Collision>(geometry, n, scene, control, resumed);
+}
+
+template <class Collision, class G>
+HardResults dispatch_collision(const G& geometry, Index n, const HardScene& scene, RunControl& control,
+                               const CheckpointContents* resumed) {
+  return scene.neighbors == "list"
+             ? dispatch_neighbors<ShellLists, Collision>(geometry, n, scene, control, resumed)
+             : dispatch_neighbors<CellCrossing, Collision>(geometry, n, scene, control, resumed);
 }
 
 template <class G>
 HardResults dispatch(const G& geometry, Index n, const HardScene& scene, RunControl& control,
                      const CheckpointContents* resumed) {
-  return scene.neighbors == "list"
-             ? dispatch_neighbors<ShellLists>(geometry, n, scene, control, resumed)
-             : dispatch_neighbors<CellCrossing>(geometry, n, scene, control, resumed);
+  return scene.rough()
+             ? dispatch_collision<RoughHardSphereCollision<>>(geometry, n, scene, control, resumed)
+             : dispatch_collision<HardSphereCollision<>>(geometry, n, scene, control, resumed);
 }
 
 }  // namespace scene_detail
@@ -613,16 +694,39 @@ inline void check_combination(const HardScene& scene) {
                                     ": the global sink keeps collisions elastic; allowed: --e 1 "
                                     "and --e-wall 1 with --dissipation global-sink");
     }
-  } else if (scene.vibrated() && scene.e == 1 && e_wall == 1) {
+    if (scene.rough()) {
+      throw ParameterError("beta", "--beta " + detail::format_value(scene.beta) + ", --beta-wall " +
+                                       detail::format_value(scene.wall_tangential_restitution()) +
+                                       ": the global sink keeps collisions elastic and smooth, so "
+                                       "spins could never change; allowed: --beta -1 and "
+                                       "--beta-wall -1 with --dissipation global-sink");
+    }
+  } else if (scene.vibrated() && !scene.dissipates(true)) {
     throw ParameterError("forcing", "--forcing vibrated with elastic collisions heats without "
                                     "bound; give --e < 1 or --e-wall < 1 (the soft contacts of "
                                     "the paper's layer restitute 0.869 and 0.905)");
-  } else if (scene.forcing != "none" && scene.e == 1 && (e_wall == 1 || !slab)) {
+  } else if (scene.forcing != "none" && !scene.dissipates(slab)) {
     // Without plates --e-wall takes nothing away.
     throw ParameterError("forcing", "--forcing " + scene.forcing +
                                         " with elastic collisions and no sink heats without "
                                         "bound; give --e < 1" + (slab ? " (or --e-wall < 1)" : "") +
                                         " or --dissipation global-sink");
+  }
+  if (!scene.rough() && (scene.mu || scene.mu_wall || scene.inertia)) {
+    const char* flag = scene.mu ? "mu" : scene.mu_wall ? "mu-wall" : "inertia";
+    throw ParameterError(flag, std::string("--") + flag +
+                                   " describes rough spheres; allowed only with --beta or "
+                                   "--beta-wall above -1 (at -1 the spheres are smooth and "
+                                   "never spin)");
+  }
+  // Resolved, a periodic scene's wall values are its pair values, as e_wall is e.
+  const bool beta_wall_apart = scene.wall_tangential_restitution() != scene.beta;
+  const bool mu_wall_apart = scene.mu_wall && scene.mu_wall != scene.mu;
+  if (!slab && (beta_wall_apart || mu_wall_apart)) {
+    const char* flag = beta_wall_apart ? "beta-wall" : "mu-wall";
+    throw ParameterError(flag, std::string("--") + flag +
+                                   " needs plates: the periodic box has none; allowed only with "
+                                   "--geometry slab");
   }
   if (!slab && e_wall != scene.e) {
     throw ParameterError("e-wall", "--e-wall " + detail::format_value(e_wall) +
@@ -727,7 +831,12 @@ inline HardScene resolve(HardScene scene) {
   // Vibrated scenes count in seconds: 1 µs makes 0.6 % of the paper layer's collisions elastic
   // and costs 2 % more events in resting-rule hops (docs/crosscheck.md).
   if (scene.tc < 0 && scene.vibrated()) scene.tc = 1e-6;
-  if (scene.tc < 0) scene.tc = scene.e < 1 || *scene.e_wall < 1 ? 1e-5 : 0.0;
+  if (scene.tc < 0) scene.tc = scene.dissipates(slab) ? 1e-5 : 0.0;
+  if (scene.rough()) {
+    scene.beta_wall = scene.wall_tangential_restitution();
+    if (scene.mu) scene.mu_wall = scene.mu_wall.value_or(*scene.mu);
+    scene.inertia = scene.inertia.value_or(0.4);
+  }
   if (scene.vibrated()) {
     scene.frequency = scene.frequency.value_or(default_frequency);
     scene.gamma_accel = scene.gamma_accel.value_or(default_gamma_accel);

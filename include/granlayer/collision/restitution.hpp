@@ -78,6 +78,21 @@ S restitution(const NormalContact<S>& law, ContactPartner partner) {
   return std::exp(-c * law.damping / 2 * contact_time(law, partner));
 }
 
+/// Tangential restitution β (g_t' = −β g_t, collision/rough_hard_sphere.hpp's convention) of
+/// a binary contact of `law` with a viscous shear force −m γ_s v_t (`shear` = γ_s per unit mass;
+/// v_t the contact point's tangential velocity, spin included) between spheres of moment of
+/// inertia I = q m σ²/4 (`inertia` = q; the soft engine's spheres are solid, 2/5). The force
+/// acts on both centres and, through the arm σ/2, on both spins: the slip decays as
+/// dv_t/dt = −c (1 + 1/q) γ_s v_t (c = 2 between spheres, 1 at a plate; 7 γ_s for a solid pair)
+/// for the normal contact's duration t_c, so β = −exp(−c (1 + 1/q) γ_s t_c). This neglects the
+/// turn of the normal during the contact, of order |v_t| t_c / σ.
+template <class S>
+S tangential_restitution(const NormalContact<S>& law, S shear, ContactPartner partner,
+                         S inertia = S(0.4)) {
+  const S c = detail::reduced_mass_factor<S>(partner);
+  return -std::exp(-c * (S(1) + S(1) / inertia) * shear * contact_time(law, partner));
+}
+
 /// The stiffness and damping that give restitution `e` ∈ (0, 1] and contact time `t_c` > 0:
 /// the inverse of `restitution` and `contact_time`.
 template <class S>
