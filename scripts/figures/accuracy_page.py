@@ -352,6 +352,47 @@ def hard_tc_collapse(ctx):
                   "events per sphere", "wall-clock s"], out)
 
 
+def hard_tc_rough(ctx):
+    """Rough spheres (β = 0): each threshold's cooling time to E0/10 and T_rot/T_tr there
+    against the exact run's, the share of collisions made elastic; and the dense strongly
+    inelastic gas cooling on to E0/1000."""
+    if not ctx.hard_tc_rough:
+        return None
+    groups = defaultdict(list)
+    for r in ctx.hard_tc_rough:
+        groups[(float(r["target"]), float(r["density"]), float(r["restitution"]),
+                float(r["tc_over_free_time"]))].append(r)
+    out = []
+    for (target, d, e, t), runs in sorted(groups.items(), key=lambda kv: (-kv[0][0],) + kv[0][1:]):
+        exact = groups.get((target, d, e, 0.0), [])
+        cooled = [r for r in runs if r["cooled"] == "1"]
+        elastic = np.mean([float(r["elastic_by_tc_fraction"]) for r in runs])
+        events, _ = mean_and_error([float(r["events_per_sphere"]) for r in runs])
+        label = "0 (exact)" if t == 0 else f"{fmt(t)} τ"
+        if not cooled:
+            out.append([fmt(d), fmt(e), fmt(target), label, f"0 of {len(runs)}", "stalled", "", "",
+                        f"{elastic:.1%}", f"{events:.0f}"])
+            continue
+        time, time_err = mean_and_error([float(r["time_over_haff"]) for r in cooled])
+        ratio, ratio_err = mean_and_error([float(r["rotational_ratio"]) for r in cooled])
+        theory = float(cooled[0]["rotational_ratio_theory"])
+        exact_cooled = [r for r in exact if r["cooled"] == "1"]
+        if t == 0 or not exact_cooled:
+            shift = f"{time:.3f} ± {time_err:.3f} (of Haff's)"
+            ratio_cell = f"{ratio:.3f} ± {ratio_err:.3f} (theory {theory:.3f})"
+        else:
+            t0, t0_err = mean_and_error([float(r["time_over_haff"]) for r in exact_cooled])
+            r0, r0_err = mean_and_error([float(r["rotational_ratio"]) for r in exact_cooled])
+            shift = f"{time / t0 - 1:+.3f} ± {math.hypot(time_err / t0, t0_err * time / t0**2):.3f}"
+            ratio_cell = f"{ratio / r0 - 1:+.3f} ± {math.hypot(ratio_err / r0, r0_err * ratio / r0**2):.3f}"
+        out.append([fmt(d), fmt(e), fmt(target), label, f"{len(cooled)} of {len(runs)}", shift,
+                    ratio_cell, "", f"{elastic:.1%}", f"{events:.0f}"])
+    for row in out:
+        del row[7]
+    return table(["ρ", "e", "cooled to", "t_c", "cooled", "time (exact: / Haff's; TC: / exact − 1)",
+                  "T_rot/T_tr there (exact; TC: / exact − 1)", "elastic", "events per sphere"], out)
+
+
 # ---------------------------------------------------------------- event-driven: runner output
 
 
@@ -586,6 +627,7 @@ class Context:
         self.soft_step = maybe("soft_step.csv", read_csv) or []
         self.soft_benchmark = maybe("soft_benchmark.json", benchmark_medians)
         self.hard_tc = maybe("hard_tc.csv", read_csv)
+        self.hard_tc_rough = maybe("hard_tc_rough.csv", read_csv)
         self.hard_sampling = maybe("hard_sampling.jsonl", read_jsonl)
         self.hard_length = maybe("hard_length.jsonl", read_jsonl)
         self.hard_skin = maybe("hard_skin.jsonl", read_jsonl)
@@ -595,10 +637,12 @@ class Context:
 # The scripts/accuracy part that measures each block's data.
 PART_OF = {"soft-step": "soft-step", "soft-precision": "soft-step", "soft-effects": "soft-benchmark",
            "soft-skin": "soft-benchmark", "hard-tc-error": "hard-tc", "hard-tc-collapse": "hard-tc",
+           "hard-tc-rough": "hard-tc-rough",
            "hard-effects": "hard-benchmark"}
 
 BLOCKS = {name: globals()[name.replace("-", "_")] for name in [
     "soft-step", "soft-precision", "soft-effects", "soft-skin", "hard-tc-error", "hard-tc-collapse",
+    "hard-tc-rough",
     "hard-sampling", "hard-length", "hard-boundaries", "hard-skin", "hard-effects"]}
 
 
