@@ -174,7 +174,7 @@ if(python_plots EQUAL 0)
       COMMAND bash -c "rm -rf '${dir}' && '${PROJECT_SOURCE_DIR}/scripts/accuracy' --quick --out '${dir}' --build '${PROJECT_BINARY_DIR}'")
     set_tests_properties(scripts.accuracy_quick PROPERTIES LABELS scripts
       FAIL_REGULAR_EXPRESSION "no data for the table"
-      PASS_REGULAR_EXPRESSION "wrote [^\n]*accuracy_hard_skin.png\n[^\n]*wrote [^\n]*accuracy.md \\(11 tables\\)")
+      PASS_REGULAR_EXPRESSION "wrote [^\n]*accuracy_hard_skin.png\n[^\n]*wrote [^\n]*accuracy.md \\(12 tables\\)")
   endif()
 endif()
 
