@@ -332,6 +332,12 @@ add_test(NAME runner.scene.hard_round_trip
     "-DFLAGS=--l;12;--density;0.7;--e;0.95;--e-wall;0.9;--forcing;global-kick;--kick;0.05;--neighbors;cells;--seed;7;--collisions;20000"
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scene_round_trip_hard
     -P ${CMAKE_CURRENT_SOURCE_DIR}/scene_round_trip.cmake)
+# Rough spheres: the tangential restitutions, the frictions and the inertia make the round trip.
+add_test(NAME runner.scene.hard_rough_round_trip
+  COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
+    "-DFLAGS=--n;300;--density;0.7;--e;0.9;--beta;0.2;--beta-wall;-0.3;--mu;0.4;--mu-wall;0.1;--inertia;0.5;--forcing;global-kick;--collisions;20000"
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scene_round_trip_hard_rough
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/scene_round_trip.cmake)
 add_test(NAME runner.scene.soft_round_trip
   COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-soft>
     "-DFLAGS=--n;150;--l;16;--time;0.02;--settle;0.01;--amplitude;1e-4;--restitution;0.9;--contact-time;7e-4;--seed;3"
@@ -339,7 +345,7 @@ add_test(NAME runner.scene.soft_round_trip
     -P ${CMAKE_CURRENT_SOURCE_DIR}/scene_round_trip.cmake)
 set_tests_properties(runner.scene.hard_file runner.scene.hard_override runner.scene.soft_file
   runner.scene.soft_override runner.scene.sweep_flag runner.scene.hard_round_trip
-  runner.scene.soft_round_trip PROPERTIES LABELS runner)
+  runner.scene.hard_rough_round_trip runner.scene.soft_round_trip PROPERTIES LABELS runner)
 
 # Every bad value and contradiction of the three runners refused before anything runs or is
 # written, the message naming the flag, the value and the range; and every --help flag in
