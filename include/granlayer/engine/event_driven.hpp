@@ -26,8 +26,9 @@
 ///    last rebase, so the run's length does not erode the precision of event times;
 ///  - inelastic collapse: with the TC model (Luding & McNamara 1998) a collision, with a sphere
 ///    or a plate, within `tc_duration` of either sphere's previous collision is handed to the
-///    rule marked elastic, which bounds the collision rate of a collapsing cluster (against a
-///    plate too).
+///    rule marked elastic (for a rough rule: elastic and smooth), which bounds the collision
+///    rate of a collapsing cluster (against a plate too). A resting sphere's hop (below) opens
+///    no such window: its landing is an ordinary plate collision.
 ///
 /// Gravity and vibrated plates (the `body_force` and `plates` policies, as in the soft-sphere
 /// engine). Under gravity every flight is a parabola; two spheres share the acceleration, so
@@ -91,10 +92,11 @@
 
 namespace granlayer {
 
-/// Smooth hard spheres of unit mass in `G` (Slab or PeriodicBox, double precision), composed
-/// from `Policies` (see HardSpherePolicies): the neighbour scheme, forcing, dissipation, an
-/// observer told of every velocity change (CollisionalPressure; NoObserver costs nothing) and
-/// the event queue.
+/// Hard spheres of unit mass in `G` (Slab or PeriodicBox, double precision), composed from
+/// `Policies` (see HardSpherePolicies): the collision rule (smooth by default; a rough rule
+/// gives them spins, stored only then: collision/rough_hard_sphere.hpp), the neighbour scheme,
+/// forcing, dissipation, an observer told of every velocity change (CollisionalPressure;
+/// NoObserver costs nothing) and the event queue.
 template <Geometry G, class Policies = HardSpherePolicies>
   requires std::same_as<typename G::scalar_type, double>
 class EventDrivenEngine {
