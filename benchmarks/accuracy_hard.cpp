@@ -18,7 +18,7 @@
 // collision elastic and smooth, so it also stops the exchange between translation and spin
 // for t_c; the rows add the ratio T_rot/T_tr when the target is reached, and the energy is
 // translational plus rotational. There Haff's time is that of the rough cooling state's
-// kinetic theory (tests/physics/rough_cooling_test.cpp): per collision per sphere the energy
+// kinetic theory (analysis/homogeneous_cooling.hpp): per collision per sphere the energy
 // falls at (4/3)(A − B R), with R the theory's T_rot/T_tr.
 //
 // Options: --quick (two small cases: the smoke test); --rough [--quick].
@@ -51,20 +51,6 @@ constexpr double solid = 0.4;  // q of a solid sphere
 struct Rough : HardSpherePolicies {
   using collision = RoughHardSphereCollision<double>;
 };
-
-// The rough cooling state's kinetic theory (Huthmann & Zippelius 1997): T_rot/T_tr and the
-// decay rate of the temperature per collision per sphere, −d ln T / dc.
-struct RoughTheory {
-  double ratio, rate;
-};
-RoughTheory rough_theory(double e, double beta, double q) {
-  const double eta = q * (1 + beta) / (2 * (1 + q));
-  const double a = (1 - e * e) / 4 + eta * (1 - eta);
-  const double b = eta * eta / q;
-  const double c = eta / q * (1 - eta / q);
-  const double ratio = ((a - c) + std::sqrt((a - c) * (a - c) + 4 * b * b)) / (2 * b);
-  return {ratio, 4.0 / 3.0 * (a - b * ratio)};
-}
 
 struct Start {
   PeriodicBox<> box;
@@ -102,7 +88,7 @@ void run(const Case& c) {
   // Haff's law: dT/dt = −k ω T with ω ∝ √T, so T = T0/(1 + k ω0 t/2)², the energy reaching a
   // fraction f at t = (2/(k ω0)) (1/√f − 1); k = (1 − e²)/3 for smooth spheres, the rough
   // theory's rate otherwise (it holds for the sum of both temperatures once R has settled).
-  const double k = rough ? rough_theory(e, c.beta, solid).rate : (1 - e * e) / 3;
+  const double k = rough ? rough_cooling_state(e, c.beta, solid).rate : (1 - e * e) / 3;
   const double haff = 2.0 / (k * omega0) * (1 / std::sqrt(c.target) - 1);
   typename Policies::collision rule;
   Matrix3X<double> spins;
@@ -111,7 +97,7 @@ void run(const Case& c) {
     // Spins at the theory's settled ratio, so the cooling is Haff's from the start.
     spins.resize(3, c.n);
     Random random(c.seed + 1000);
-    thermal_velocities(spins, rough_theory(e, c.beta, solid).ratio / (solid / 4), random);
+    thermal_velocities(spins, rough_cooling_state(e, c.beta, solid).ratio / (solid / 4), random);
   } else {
     rule = {.restitution = e};
   }
@@ -145,7 +131,7 @@ void run(const Case& c) {
   if constexpr (rough) {
     const double ratio = rotational_temperature(engine.angular_velocities(), solid, 1.0) /
                          granular_temperature(engine.velocities()).total;
-    std::printf("%g,%.6g,%.6g,", c.beta, ratio, rough_theory(e, c.beta, solid).ratio);
+    std::printf("%g,%.6g,%.6g,", c.beta, ratio, rough_cooling_state(e, c.beta, solid).ratio);
   }
   std::printf("%lld,%g,%g,%g,%llu,%g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g\n", static_cast<long long>(c.n),
               c.density, e, c.tc_over_free_time, static_cast<unsigned long long>(c.seed), c.target,

@@ -27,13 +27,10 @@ int main(int argc, char** argv) {
   const Index n = quick ? 1000 : 4000;
   const double e = 0.9, beta = 0.0, q = 0.4;
 
-  // The theory (Huthmann & Zippelius 1997): with η = q(1 + β)/(2(1 + q)), per collision per
-  // sphere c, dT_tr/dc = −(4/3)(A T_tr − B T_rot), dT_rot/dc = (4/3)(B T_tr − C T_rot).
-  const double eta = q * (1 + beta) / (2 * (1 + q));
-  const double a = (1 - e * e) / 4 + eta * (1 - eta), b = eta * eta / q;
-  const double c = eta / q * (1 - eta / q);
-  const double ratio = ((a - c) + std::sqrt((a - c) * (a - c) + 4 * b * b)) / (2 * b);
-  const double rate = 4.0 / 3.0 * (a - b * ratio);
+  // The theory (Huthmann & Zippelius 1997; analysis/homogeneous_cooling.hpp): per collision per
+  // sphere c, T_rot/T_tr settles at `ratio` and both decay as exp(−rate c).
+  const RoughCoolingState theory = rough_cooling_state(e, beta, q);
+  const double ratio = theory.ratio, rate = theory.rate;
 
   // A dilute gas (0.05 spheres per σ³), velocities and spins both at kT = 1: equipartition,
   // which the collisions break at once.

@@ -79,4 +79,5 @@
 #include "granlayer/observe/velocity_distribution.hpp"
 #include "granlayer/observe/xy_bins.hpp"
 
+#include "granlayer/analysis/homogeneous_cooling.hpp"
 #include "granlayer/analysis/three_segment_fit.hpp"

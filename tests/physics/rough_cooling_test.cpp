@@ -2,15 +2,9 @@
 // theory (Huthmann & Zippelius, Phys. Rev. E 56, R6275 (1997); Luding, Huthmann, McNamara &
 // Zippelius, Phys. Rev. E 58, 3416 (1998)).
 //
-// The theory assumes molecular chaos and Maxwellian, uncorrelated distributions of velocities
-// and spins at the temperatures T_tr and T_rot. Averaging one collision's energy changes over
-// such a gas (weight |g_n|), with η = q(1 + β) / (2(1 + q)):
-//   A = (1 − e²)/4 + η(1 − η),   B = η²/q,   C = (η/q)(1 − η/q),
-//   dT_tr/dc = −(4/3)(A T_tr − B T_rot),   dT_rot/dc = (4/3)(B T_tr − C T_rot),
-// per collision per sphere c = 2 × collisions / N. Counting time in collisions takes the
-// collision frequency (and its density dependence, the Enskog factor) out of the comparison.
-// The ratio R = T_rot/T_tr settles at the positive root of B R² + (C − A) R − B = 0, where
-// both temperatures decay as exp(−(4/3)(A − B R) c).
+// The theory (analysis/homogeneous_cooling.hpp) assumes molecular chaos and Maxwellian,
+// uncorrelated velocities and spins; counting time in collisions takes the collision frequency
+// out of the comparison.
 //
 // What the theory leaves out, and so what the comparison allows for on top of the statistics:
 // the non-Maxwellian shape of the cooling state's distributions (its fourth cumulants) and the
@@ -23,6 +17,7 @@
 #include <cmath>
 #include <vector>
 
+#include "granlayer/analysis/homogeneous_cooling.hpp"
 #include "granlayer/collision/rough_hard_sphere.hpp"
 #include "granlayer/engine/event_driven.hpp"
 #include "granlayer/geometry/periodic_box.hpp"
@@ -33,22 +28,6 @@
 using namespace granlayer;
 
 namespace {
-
-struct CoolingTheory {
-  double ratio;  // R = T_rot / T_tr in the cooling state
-  double rate;   // −d ln T / dc there
-};
-
-CoolingTheory cooling_theory(double e, double beta, double q) {
-  const double eta = q * (1 + beta) / (2 * (1 + q));
-  const double a = (1 - e * e) / 4 + eta * (1 - eta);
-  const double b = eta * eta / q;
-  const double c = eta / q * (1 - eta / q);
-  // Smooth spheres (β = −1, B = 0) never spin up: R stays 0.
-  const double ratio =
-      b > 0 ? ((a - c) + std::sqrt((a - c) * (a - c) + 4 * b * b)) / (2 * b) : 0.0;
-  return {ratio, 4.0 / 3.0 * (a - b * ratio)};
-}
 
 struct Rough : HardSpherePolicies {
   using collision = RoughHardSphereCollision<double>;
@@ -66,7 +45,7 @@ CoolingRun cool(double e, double beta, double q, std::uint64_t seed) {
   const Index n = 4000;
   const double side = std::cbrt(double(n) / 0.05);
   const PeriodicBox<> box{.lx = side, .ly = side, .lz = side};
-  const CoolingTheory theory = cooling_theory(e, beta, q);
+  const RoughCoolingState theory = rough_cooling_state(e, beta, q);
   Random random(seed);
   const Matrix3X<double> r = lattice_placement(box, n, random);
   Matrix3X<double> v(3, n), w(3, n);
@@ -120,7 +99,7 @@ TEST_CASE("rough spheres cool homogeneously at the kinetic theory's rate and tem
   for (const Case point : {Case{0.9, 0.0, 0.4}, Case{0.9, 0.5, 0.4}, Case{0.95, 0.8, 0.4},
                            Case{0.8, 0.3, 2.0 / 3.0}, Case{0.9, -1.0, 0.4}}) {
     CAPTURE(point.e, point.beta, point.q);
-    const CoolingTheory theory = cooling_theory(point.e, point.beta, point.q);
+    const RoughCoolingState theory = rough_cooling_state(point.e, point.beta, point.q);
     // Independent runs: their spread gives the statistical error of the mean.
     const int runs = 4;
     double sum_ratio = 0, sum_ratio2 = 0, sum_rate = 0, sum_rate2 = 0;
