@@ -124,6 +124,11 @@ struct EventDrivenChecks {
       if (fits) seen[std::size_t(i)] = true;
     }
     if (!fits) fail("the restored state's arrays do not agree with each other");
+    if constexpr (E::spins) {
+      for (const auto& state : e.states_) {
+        if (!state.rim_velocity.allFinite()) fail("a restored sphere's spin is not finite");
+      }
+    }
     e.geometry_.validate();
     e.collision_.validate();
   }
