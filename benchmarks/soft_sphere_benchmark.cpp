@@ -1,14 +1,15 @@
 // The soft-sphere engine on the paper's vibrated layer (N = 2000, L = 44σ, H = 1.75σ, 60 Hz,
 // Γ = 3, the paper's contacts, dt = t_c/50): whole steps with each optional effect on and off,
 // the force loop alone, the neighbour-list rebuilds and the kick-drift integrator, and the same
-// scene driven by random pair kicks besides (global and local). Items are
-// particle-steps, so the output reads in particle-steps per second. Each scene starts from the
-// same state, settled for 0.1 s of the full scene (a lattice melted by the plates).
+// scene driven by random pair kicks besides (global and local), and with frictional contacts.
+// Items are particle-steps, so the output reads in particle-steps per second. Each scene starts
+// from the same state, settled for 0.1 s of the full scene (a lattice melted by the plates).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <type_traits>
 
+#include "granlayer/collision/frictional_spring_dashpot.hpp"
 #include "granlayer/engine/time_stepped.hpp"
 #include "granlayer/forcing/timed_kicks.hpp"
 #include "granlayer/init/lattice_placement.hpp"
@@ -58,6 +59,11 @@ struct GlobalKicks : Paper {
 struct LocalKicks : Paper {
   using forcing = TimedKicks<LocalKick>;
 };
+// Coulomb friction with tangential springs (μ = μ_w = 0.5, k_t = 2/7 Y) in place of the
+// paper's viscous shear, beside Paper: what keeping and carrying each contact's history costs.
+struct Frictional : Paper {
+  using collision = FrictionalSpringDashpot<>;
+};
 
 // The settled paper scene, computed once.
 const RoughSphereStore<>& settled_state() {
@@ -88,7 +94,9 @@ auto make_engine(TimeStepOptions<> options = {}) {
     store.angular_velocities() = settled.angular_velocities();
   }
   Contact contacts{};
-  if constexpr (Contact::has_shear) {
+  if constexpr (RemembersContacts<Contact>) {
+    contacts = Contact::with_friction(SpringDashpot<>::paper(), 0.5, 0.5);
+  } else if constexpr (Contact::has_shear) {
     contacts = SpringDashpot<>::paper();
   } else {
     contacts = SmoothSpringDashpot<>::paper();
@@ -150,6 +158,7 @@ BENCHMARK_TEMPLATE(BM_TimeStepped_Step, WithTotals)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, WithMap)->Arg(1)->Arg(2)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, GlobalKicks)->Arg(1)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_TimeStepped_Step, LocalKicks)->Arg(1)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_TimeStepped_Step, Frictional)->Arg(1)->UseRealTime();
 
 // Skin and near-list margin (in diameters): the neighbour trade-off of docs/performance.md.
 void BM_TimeStepped_Skin(benchmark::State& state) {

@@ -33,6 +33,15 @@ if(stability_sources)
   granlayer_test_executable(granlayer_stability_tests stability ${stability_sources})
 endif()
 
+# What must not compile, with the reason the library gives: the compiler's message is checked.
+add_test(NAME static.frictional_needs_spin
+  COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"
+    "-I$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;-I>"
+    "${CMAKE_CURRENT_SOURCE_DIR}/static/refused/frictional_without_spin.cpp"
+  COMMAND_EXPAND_LISTS)
+set_tests_properties(static.frictional_needs_spin PROPERTIES LABELS static
+  PASS_REGULAR_EXPRESSION "needs spheres that spin")
+
 # Long physics validations: their own label, left out of the default suite (ctest --preset long).
 file(GLOB long_sources CONFIGURE_DEPENDS long/*.cpp)
 granlayer_test_executable(granlayer_long_tests long ${long_sources})

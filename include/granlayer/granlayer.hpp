@@ -35,6 +35,8 @@
 
 #include "granlayer/collision/concepts.hpp"
 #include "granlayer/collision/contact_kernels.hpp"
+#include "granlayer/collision/frictional_kernels.hpp"
+#include "granlayer/collision/frictional_spring_dashpot.hpp"
 #include "granlayer/collision/hard_sphere.hpp"
 #include "granlayer/collision/impact.hpp"
 #include "granlayer/collision/restitution.hpp"

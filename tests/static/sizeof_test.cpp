@@ -5,6 +5,7 @@
 
 #include <type_traits>
 
+#include "granlayer/collision/frictional_spring_dashpot.hpp"
 #include "granlayer/core/config.hpp"
 #include "granlayer/dissipation/global_sink.hpp"
 #include "granlayer/dissipation/inelastic.hpp"
@@ -169,4 +170,23 @@ TEST_CASE("a soft scene without a forcing holds no forcing state and no generato
                  sizeof(SoftEnergyAccounts<double>) + sizeof(double));
   STATIC_REQUIRE(sizeof(KickedProbed) == sizeof(Probed) + sizeof(TimedKicks<GlobalKick>) +
                                              sizeof(Random) + sizeof(double));
+}
+
+namespace {
+struct PaperWithFriction : SoftSpherePolicies<> {
+  using collision = FrictionalSpringDashpot<>;
+};
+}  // namespace
+
+TEST_CASE("a soft scene whose contact law has no history stores none", "[static][sizeof]") {
+  using Viscous = TimeSteppedEngine<Paper>;
+  using Frictional = TimeSteppedEngine<PaperWithFriction>;
+  STATIC_REQUIRE(std::is_empty_v<detail::NoContactHistory>);
+  STATIC_REQUIRE(!Viscous::remembers && Frictional::remembers);
+  // The frictional engine holds the history and the law's larger parameter set, and nothing
+  // else: were the absent history to take a byte in the paper's engine, this would be off by
+  // its padding.
+  STATIC_REQUIRE(sizeof(Frictional) == sizeof(Viscous) + sizeof(detail::ContactHistory<double>) +
+                                           sizeof(FrictionalSpringDashpot<>) -
+                                           sizeof(SpringDashpot<>));
 }

@@ -41,6 +41,20 @@
 /// Semantics: `o` is a ContactResult (force on sphere i per unit mass, j gets its negative;
 /// angular acceleration of each; dissipated power when `Diss`); the normal points from j to i
 /// (from the plate into the box); a pair's forces conserve momentum and never add energy.
+///
+/// A law with **contact history** (friction with a tangential spring,
+/// collision/frictional_spring_dashpot.hpp) has, in place of the two kernels above, kernels
+/// prepared for a step that read and update each contact's tangential displacement ξ:
+/// | expression                                        | result | meaning                     |
+/// |---------------------------------------------------|--------|-----------------------------|
+/// | `l.pair_kernel(σ, dt)`                            | K      | the pair law for a step dt  |
+/// | `k.template apply<Rot, Diss>(d, r2, dv, w, ξ, o)` | —      | ξ: 3 scalars of the pair    |
+/// | `l.plate_kernel(σ, dt)`                           | P      | the plate law likewise      |
+/// | `p.template apply<Rot, Diss>(up, δ, v, w, u, ξ, o)` | —    | ξ: 2 scalars (x, y)         |
+/// | `L::needs_spin` (optional)                        | bool   | the engine refuses a store  |
+/// |                                                   |        | without spin                |
+/// The engine keeps ξ per contact, zero when a contact begins, and passes dt = 0 for a force
+/// evaluation that is not a step's (ξ then stays as it is).
 
 #include <concepts>
 
@@ -73,20 +87,51 @@ concept PlateKernelOf = requires(const P p, S up, S overlap, const S* v, const S
   p.template apply<false, false>(up, overlap, v, w, speed, out);
   p.template apply<true, true>(up, overlap, v, w, speed, out);
 };
-}  // namespace detail
-
+template <class K, class S>
+concept HistoryPairKernelOf = requires(const K k, const S* d, S r2, const S* dv, const S* w,
+                                       S* history, ContactResult<S>& out) {
+  k.template apply<false, false>(d, r2, dv, w, history, out);
+  k.template apply<true, true>(d, r2, dv, w, history, out);
+};
+template <class P, class S>
+concept HistoryPlateKernelOf = requires(const P p, S up, S overlap, const S* v, const S* w,
+                                        S speed, S* history, ContactResult<S>& out) {
+  p.template apply<false, false>(up, overlap, v, w, speed, history, out);
+  p.template apply<true, true>(up, overlap, v, w, speed, history, out);
+};
+// What every contact law has, kernels aside.
 template <class L>
-concept ContactForceModel = requires(const L l, typename L::scalar_type x, bool rotates) {
+concept ContactLawBasics = requires(const L l, typename L::scalar_type x, bool rotates) {
   typename L::scalar_type;
   { L::has_shear } -> std::convertible_to<bool>;
   { l.contact_time() } -> std::convertible_to<typename L::scalar_type>;
   { l.step_limit(rotates) } -> std::convertible_to<StepLimit<typename L::scalar_type>>;
-  { l.pair_kernel(x) } -> detail::PairKernelOf<typename L::scalar_type>;
-  { l.plate_kernel(x) } -> detail::PlateKernelOf<typename L::scalar_type>;
   { l.pair_energy(x) } -> std::convertible_to<typename L::scalar_type>;
   { l.plate_energy(x) } -> std::convertible_to<typename L::scalar_type>;
   l.validate();
 };
+template <class L>
+concept MemorylessKernels = requires(const L l, typename L::scalar_type x) {
+  { l.pair_kernel(x) } -> PairKernelOf<typename L::scalar_type>;
+  { l.plate_kernel(x) } -> PlateKernelOf<typename L::scalar_type>;
+};
+template <class L>
+concept HistoryKernels = requires(const L l, typename L::scalar_type x) {
+  { l.pair_kernel(x, x) } -> HistoryPairKernelOf<typename L::scalar_type>;
+  { l.plate_kernel(x, x) } -> HistoryPlateKernelOf<typename L::scalar_type>;
+};
+/// Whether a law's contacts need the spheres to spin (its optional `needs_spin`).
+template <class L>
+inline constexpr bool needs_spin = requires { requires L::needs_spin; };
+}  // namespace detail
+
+template <class L>
+concept ContactForceModel =
+    detail::ContactLawBasics<L> && (detail::MemorylessKernels<L> || detail::HistoryKernels<L>);
+
+/// A contact law whose contacts have history: the engine keeps ξ for it (table above).
+template <class L>
+concept RemembersContacts = ContactForceModel<L> && detail::HistoryKernels<L>;
 
 /// Either kind of collision model.
 template <class C>

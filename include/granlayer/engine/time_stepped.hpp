@@ -7,7 +7,9 @@
 ///  - a store: `RoughSphereStore` (spin and torque stored: spheres rotate) or `SoftSphereStore`
 ///    (no spin);
 ///  - a collision model, the contact law (a ContactForceModel, collision/concepts.hpp):
-///    `SpringDashpot` (normal + viscous shear), `SmoothSpringDashpot`, or one of the user's;
+///    `SpringDashpot` (normal + viscous shear), `SmoothSpringDashpot`,
+///    `FrictionalSpringDashpot` (Coulomb friction with a tangential spring: the engine keeps
+///    each contact's history, on one thread), or one of the user's;
 ///  - a plate motion: `VibratedPlates` or `StillPlates`;
 ///  - a body force: `Gravity` or `NoGravity`;
 ///  - an energy probe: `NoEnergyProbe`, `PlateWorkTotals` or `PlateWorkMap`;
@@ -55,6 +57,7 @@
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/engine/detail/boxed.hpp"
+#include "granlayer/engine/detail/soft_contact_history.hpp"
 #include "granlayer/engine/detail/soft_forces.hpp"
 #include "granlayer/engine/detail/soft_kick_view.hpp"
 #include "granlayer/engine/detail/soft_lists.hpp"
@@ -88,6 +91,9 @@ class TimeSteppedEngine {
 
   static constexpr bool rotates = Store::template has<field::AngularVelocity>;
   static constexpr bool shears = Collision::has_shear;
+  /// The contact law remembers each contact (friction with a tangential spring): the engine
+  /// keeps the history, carried across list renewals and checkpointed.
+  static constexpr bool remembers = RemembersContacts<Collision>;
   static constexpr bool has_gravity = BodyForce::acts;
   static constexpr bool plates_move = Plates::moves;
   static constexpr bool probing = Probe::active;
@@ -110,6 +116,9 @@ class TimeSteppedEngine {
                 "TimeSteppedEngine: a store with spin needs the Torque field too");
   static_assert(!rotates || shears,
                 "TimeSteppedEngine: smooth contacts exert no torque; use a store without spin");
+  static_assert(rotates || !detail::needs_spin<Collision>,
+                "TimeSteppedEngine: this contact law's friction acts at the contact point and "
+                "needs spheres that spin: use a store with spin (RoughSphereStore)");
 
   /// Everything the engine starts from, by name (engine/time_stepped_setup.hpp).
   using Setup = TimeSteppedSetup<Policies>;
@@ -200,6 +209,17 @@ class TimeSteppedEngine {
     collision_.validate();
     plates_.validate();
     gravity_.validate();
+    if constexpr (remembers) {
+      // Each thread's list numbers and splits the pairs its own way, renumbered at every
+      // rebuild: carrying each contact's history through that is not done.
+      if (options_.threads > 1) {
+        throw ParameterError("threads", "granlayer: parameter 'threads' = " +
+                                            std::to_string(options_.threads) +
+                                            ": a contact law with contact history (friction) "
+                                            "runs on one thread; allowed: 1");
+      }
+      history_.size_plates(particles_.size());
+    }
     dt_ = collision_.contact_time() / options_.steps_per_contact;
     detail::require_stable_step(collision_, rotates, dt_, options_.steps_per_contact);
     threads_ = std::max(1, options_.threads);
@@ -222,6 +242,7 @@ class TimeSteppedEngine {
     constexpr bool reading = !std::is_const_v<Self>;
     archive(self.list_, self.near_, self.accounts_, self.deepest_, self.time_, self.steps_,
             self.refreshes_, self.moved_beyond_skin_, self.moved_beyond_margin_, self.random_);
+    if constexpr (remembers) archive(self.history_);
     // Several threads renumber the spheres and list their own pairs: the order and the shares
     // are state too. Whether a state has them is archived, not inferred from options_.threads:
     // a program built without OpenMP runs any thread count on one thread.
@@ -249,6 +270,9 @@ class TimeSteppedEngine {
       fits = fits && team_->fits(n);
     } else {
       fits = fits && list_.reference_positions().cols() == n;
+    }
+    if constexpr (remembers) {
+      fits = fits && history_.fits(Lists::candidates(*this).pair_count(), n);
     }
     if (!fits) {
       throw RuntimeError("granlayer: the restored soft-sphere state's arrays do not agree with "
@@ -357,6 +381,11 @@ class TimeSteppedEngine {
   [[nodiscard]] const Probe& probe() const requires probing { return probe_; }
   [[nodiscard]] const EnergyAccounts& energy_accounts() const requires probing {
     return accounts_;
+  }
+  /// Each contact's tangential displacement, by list entry (of the list the contact search
+  /// scans: the near list if there is one) and by sphere and plate.
+  [[nodiscard]] const detail::ContactHistory<S>& contact_history() const requires remembers {
+    return history_;
   }
   /// The forcing, with its options and what it has given so far.
   [[nodiscard]] const Forcing& forcing() const requires driven { return forcing_; }
@@ -525,6 +554,8 @@ class TimeSteppedEngine {
                                                  detail::NoPartners>
       partners_;
   std::vector<detail::SphereTally<S>> tallies_;
+  GRANLAYER_NO_UNIQUE_ADDRESS
+  std::conditional_t<remembers, detail::ContactHistory<S>, detail::NoContactHistory> history_;
   // On several threads: the team's state (engine/detail/thread_team.hpp), on the heap.
   detail::Boxed<Team> team_;
   OverlapRecord<S> deepest_{};

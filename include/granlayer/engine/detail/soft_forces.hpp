@@ -39,6 +39,7 @@ struct SoftForces {
   static constexpr bool shears = Engine::shears;
   static constexpr bool has_gravity = Engine::has_gravity;
   static constexpr bool probing = Engine::probing;
+  static constexpr bool remembers = Engine::remembers;
 
   // Where the contact kernel puts forces and spin-ups: into `a` and `alpha`, but those of a
   // second sphere from `foreign_from` on into `foreign_a` and `foreign_alpha` (another
@@ -74,6 +75,7 @@ struct SoftForces {
   // The force pass on one thread.
   template <bool Record, int Kick>
   static void alone(Engine& e) {
+    if constexpr (remembers) e.history_.begin_pass();
     Tally& tally = e.tallies_[0];
     tally.touching_pairs = find_touching(Lists::candidates(e), e.particles_.positions().data(),
                                          e.slab_.diameter, tally.pairs);
@@ -81,14 +83,15 @@ struct SoftForces {
     if constexpr (rotates) alpha = e.particles_.torques().data();
     S* a = e.particles_.forces().data();
     tally.clear_pair_findings();
-    apply_pair_kernel<probing>(e, Lists::candidates(e), tally.pairs.data(), tally.touching_pairs,
+    apply_pair_kernel<probing>(e, pair_kernel_of<Kick>(e), Lists::candidates(e),
+                               tally.pairs.data(), tally.touching_pairs,
                                {a, alpha, e.particles_.size(), a, alpha}, tally);
     sphere_phase<Record, Kick>(e, 0, e.particles_.size(), tally);
   }
 
   // Thread t's part of a force pass on a team: the contacts of its own pairs, a barrier, then
   // its spheres: the other threads' contributions added in thread order, the plates, the
-  // kick.
+  // kick. Never with a law that remembers its contacts: the engine refuses it on a team.
   template <bool Record, int Kick>
   static void share(Engine& e, int t) {
     SpatialShares<S>& shares = e.team_->shares;
@@ -115,7 +118,7 @@ struct SoftForces {
       foreign_alpha = shares.foreign_spin[std::size_t(t)].data();
     }
     apply_pair_kernel<probing, /*Shared=*/true>(
-        e, list, mine.pairs.data(), mine.touching_pairs,
+        e, pair_kernel_of<Kick>(e), list, mine.pairs.data(), mine.touching_pairs,
         {a, alpha, shares.end_of(t), shares.foreign_force[std::size_t(t)].data(), foreign_alpha},
         mine);
     e.team_->sync();
@@ -147,11 +150,32 @@ struct SoftForces {
     sphere_phase<Record, Kick>(e, shares.moved_begin(t), shares.moved_end(t), mine, t);
   }
 
-  // The contact kernel on the pairs found[0, count) of `list`, into `into` (`Shared`: a second
-  // sphere may be foreign). The deepest of them goes to `tally` (pair_r2, pair): a select per
+  // The law's kernels for a pass that ends in `Kick`. A law with contact history gets the
+  // step: a pass that ends in a kick is a step's, and moves each ξ on by v_t dt; the others
+  // (the start, refresh_forces) evaluate the present state and leave ξ as it is (dt = 0).
+  template <int Kick>
+  static auto pair_kernel_of(const Engine& e) {
+    if constexpr (remembers) {
+      return e.collision_.pair_kernel(e.slab_.diameter, Kick == no_kick ? S(0) : e.dt_);
+    } else {
+      return e.collision_.pair_kernel(e.slab_.diameter);
+    }
+  }
+  template <int Kick>
+  static auto plate_kernel_of(const Engine& e) {
+    if constexpr (remembers) {
+      return e.collision_.plate_kernel(e.slab_.diameter, Kick == no_kick ? S(0) : e.dt_);
+    } else {
+      return e.collision_.plate_kernel(e.slab_.diameter);
+    }
+  }
+
+  // `kernel` (a copy, local to the loop, so that no store through `a` can alias its constants)
+  // on the pairs found[0, count) of `list`, into `into` (`Shared`: a second sphere may be
+  // foreign). The deepest of them goes to `tally` (pair_r2, pair): a select per
   // contact, no branch, hidden behind the kernel's square root and division.
-  template <bool Dissipation, bool Shared = false>
-  static void apply_pair_kernel(const Engine& e, const VerletList<S>& list,
+  template <bool Dissipation, bool Shared = false, class Kernel>
+  static void apply_pair_kernel(Engine& e, const Kernel kernel, const VerletList<S>& list,
                                 const std::int32_t* found, std::size_t count,
                                 const ForceTargets& into, Tally& tally) {
     const S* x = e.particles_.positions().data();
@@ -163,7 +187,6 @@ struct SoftForces {
     const std::uint8_t* codes = list.shift_codes().data();
     S* const a = into.a;
     S* const alpha = into.alpha;
-    const auto kernel = e.collision_.pair_kernel(e.slab_.diameter);
     S lost_normal = 0;
     S lost_tangential = 0;
     S deepest_r2 = tally.pair_r2;
@@ -186,7 +209,12 @@ struct SoftForces {
         for (int c = 0; c < 3; ++c) spin_sum[c] = w[3 * i + c] + w[3 * j + c];
       }
       ContactResult<S> contact{};
-      kernel.template apply<rotates, Dissipation>(d, r2, dv, spin_sum, contact);
+      if constexpr (remembers) {
+        kernel.template apply<rotates, Dissipation>(d, r2, dv, spin_sum,
+                                                    e.history_.pair(std::size_t(k)), contact);
+      } else {
+        kernel.template apply<rotates, Dissipation>(d, r2, dv, spin_sum, contact);
+      }
       // Only a team's kernel selects the partner's arrays: a select here costs the one-thread
       // loop a measurable part of the step.
       bool foreign = false;
@@ -235,7 +263,7 @@ struct SoftForces {
     const S top = bottom + e.slab_.height;
     const S plate_speed = e.plates_.velocity(e.time_);
     const S half = e.dt_ / 2;
-    const auto plate_law = e.collision_.plate_kernel(sigma);
+    const auto plate_law = plate_kernel_of<Kick>(e);
     bool escaped = false;
     S deepest_overlap = 0;
     std::int32_t deepest = -1;
@@ -285,8 +313,14 @@ struct SoftForces {
       deepest = deeper ? found[m] : deepest;
       deepest_plate = deeper ? plate : deepest_plate;
       ContactResult<S> contact{};
-      plate_law.template apply<rotates, Record>(up, overlap, v + 3 * i, w ? w + 3 * i : nullptr,
-                                                plate_speed, contact);
+      if constexpr (remembers) {
+        plate_law.template apply<rotates, Record>(up, overlap, v + 3 * i,
+                                                  w ? w + 3 * i : nullptr, plate_speed,
+                                                  e.history_.plate(i, plate), contact);
+      } else {
+        plate_law.template apply<rotates, Record>(up, overlap, v + 3 * i,
+                                                  w ? w + 3 * i : nullptr, plate_speed, contact);
+      }
       for (int c = 0; c < 3; ++c) a[3 * i + c] += contact.force[c];
       if constexpr (rotates) {
         for (int c = 0; c < 3; ++c) alpha[3 * i + c] += contact.spin_up[c];

@@ -59,7 +59,7 @@ struct SoftLists {
         rebuild_alone(e);
         break;
       case Refresh::refilter:
-        e.near_.rebuild_from(e.list_, e.particles_.positions());
+        refilter_alone(e);
         break;
       case Refresh::none:
         break;
@@ -83,7 +83,7 @@ struct SoftLists {
         if (e.team_) {
           e.team_->together([&](int t) { refilter_share(e, t); });
         } else {
-          e.near_.rebuild_from(e.list_, e.particles_.positions());
+          refilter_alone(e);
         }
         break;
       case Refresh::none:
@@ -100,10 +100,29 @@ struct SoftLists {
   }
 
   static void rebuild_alone(Engine& e) {
-    fold(e, 0, e.particles_.size());
-    const Matrix3X<S>& r = e.particles_.positions();
-    e.list_.rebuild(r);
-    if (e.use_near_) e.near_.rebuild_from(e.list_, r);
+    keeping_history(e, [&] {
+      fold(e, 0, e.particles_.size());
+      const Matrix3X<S>& r = e.particles_.positions();
+      e.list_.rebuild(r);
+      if (e.use_near_) e.near_.rebuild_from(e.list_, r);
+    });
+  }
+
+  static void refilter_alone(Engine& e) {
+    keeping_history(e, [&] { e.near_.rebuild_from(e.list_, e.particles_.positions()); });
+  }
+
+  // `change` of the lists on one thread, a law's contact history carried from the list the
+  // contact search scanned to the one it will scan (engine/detail/soft_contact_history.hpp).
+  template <class Change>
+  static void keeping_history(Engine& e, Change&& change) {
+    if constexpr (Engine::remembers) {
+      e.history_.stash(candidates(e));
+      change();
+      e.history_.carry_to(candidates(e), e.particles_.size());
+    } else {
+      change();
+    }
   }
 
   // Thread t's part of a rebuild on a team: the spheres renumbered by cell, the threads' runs
