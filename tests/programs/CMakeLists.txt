@@ -81,8 +81,15 @@ add_test(NAME runner.soft.checkpoint_resume
   COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-soft> -DKIND=soft
     -DOTHER_RUNNER=$<TARGET_FILE:granlayer-hard> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/checkpoint_soft
     -P ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_checks.cmake)
-set_tests_properties(runner.hard.checkpoint_resume runner.soft.checkpoint_resume PROPERTIES
-  LABELS runner)
+# The same with friction: each contact's history is part of the state.
+add_test(NAME runner.soft.friction_checkpoint_resume
+  COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-soft> -DKIND=soft
+    "-DSCENE_FLAGS=--mu 0.5 --mu-wall 0.3"
+    -DOTHER_RUNNER=$<TARGET_FILE:granlayer-hard>
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/checkpoint_soft_friction
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_checks.cmake)
+set_tests_properties(runner.hard.checkpoint_resume runner.soft.checkpoint_resume
+  runner.soft.friction_checkpoint_resume PROPERTIES LABELS runner)
 add_test(NAME runner.sweep.restart_failure_shards
   COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:granlayer-sweep>
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_checks
@@ -180,6 +187,10 @@ foreach(rule global-kick local-kick)
     PASS_REGULAR_EXPRESSION "\"forcing\": \"${rule}\".*\"kicks\": [1-9][0-9]*, \"power_kicks\": [0-9]"
     LABELS runner)
 endforeach()
+# Friction (--mu): the law's parameters, defaults included, in the JSON.
+add_test(NAME runner.soft.friction COMMAND granlayer-soft ${soft_small} --mu 0.4 --json)
+set_tests_properties(runner.soft.friction PROPERTIES LABELS runner PASS_REGULAR_EXPRESSION
+  "\"mu\": 0.4, \"mu_wall\": 0.4, \"tangential_stiffness\": 2857142.857, \"wall_tangential_stiffness\": 2857142.857")
 add_test(NAME runner.soft.max_overlap COMMAND granlayer-soft ${soft_small} --json)
 set_tests_properties(runner.soft.max_overlap PROPERTIES
   PASS_REGULAR_EXPRESSION "\"overlap_limit\": 0.15, \"max_overlap\": 0\\.0[0-9]")

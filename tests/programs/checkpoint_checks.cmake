@@ -1,6 +1,6 @@
 # Checkpoint, interrupt and resume of a runner (granlayer-hard or granlayer-soft), run by ctest:
 #   cmake -DRUNNER=<program> -DKIND=hard|soft -DOTHER_RUNNER=<the other> -DWORK_DIR=<dir>
-#         -P checkpoint_checks.cmake
+#         [-DSCENE_FLAGS="<more scene flags>"] -P checkpoint_checks.cmake
 # 1. A reference run to its end writes its final checkpoint.
 # 2. The same run, interrupted by SIGINT after a second, exits with 130, writes a checkpoint and
 #    says how to resume; the resumed run ends in a checkpoint byte-identical to the reference's,
@@ -32,7 +32,8 @@ if(KIND STREQUAL "hard")
   set(outputs_int --trajectory "${w}/interrupted.xyz" --every 250000)
   set(outputs_res ${outputs_int})
 else()
-  set(scene --n 1000 --l 32 --time 4 --settle 0.1)
+  separate_arguments(scene_flags UNIX_COMMAND "${SCENE_FLAGS}")
+  set(scene --n 1000 --l 32 --time 4 --settle 0.1 ${scene_flags})
   set(outputs_ref --fields "${w}/reference.csv" --trajectory "${w}/reference.xyz")
   set(outputs_int --fields "${w}/interrupted.csv" --trajectory "${w}/interrupted.xyz")
   set(outputs_res --fields "${w}/resumed.csv" --trajectory "${w}/interrupted.xyz")

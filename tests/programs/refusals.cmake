@@ -250,6 +250,18 @@ refusal(soft_wall_gamma_n_negative SOFT "--wall-gamma-n: value -1 is outside \\[
   ${s} --wall-gamma-n -1)
 refusal(soft_wall_gamma_s_inf SOFT "--wall-gamma-s: value inf is outside \\[0, 1000000000\\]"
   ${s} --wall-gamma-s inf)
+refusal(soft_mu_negative SOFT "--mu: value -0\\.1 is outside \\[0, 1000\\]" ${s} --mu -0.1)
+refusal(soft_mu_wall_nan SOFT "--mu-wall: value nan is outside \\[0, 1000\\]" ${s} --mu 0.5 --mu-wall nan)
+refusal(soft_mu_wall_without_mu SOFT "--mu-wall requires --mu" ${s} --mu-wall 0.5)
+refusal(soft_tangential_stiffness_negative SOFT
+  "--tangential-stiffness: value -1 is outside \\[0, 1e\\+15\\]" ${s} --mu 0.5 --tangential-stiffness -1)
+refusal(soft_wall_tangential_stiffness_without_mu SOFT "--wall-tangential-stiffness requires --mu"
+  ${s} --wall-tangential-stiffness 1e6)
+refusal(soft_mu_with_threads SOFT "--threads: value 2 with --mu is outside \\[1, 1\\]"
+  ${s} --mu 0.5 --threads 2)
+refusal(soft_tangential_stiffness_unstable SOFT
+  "--steps-per-contact: [^\n]*stability limit[^\n]*tangential spring between spheres"
+  ${s} --mu 0.5 --tangential-stiffness 1e13)
 refusal(soft_restitution_zero SOFT "--restitution: value 0 is outside \\(0, 1\\]" ${s} --restitution 0)
 refusal(soft_restitution_above_one SOFT "--restitution: value 1\\.1 is outside \\(0, 1\\]" ${s} --restitution 1.1)
 refusal(soft_restitution_and_young SOFT "--restitution excludes --young|--young excludes --restitution"

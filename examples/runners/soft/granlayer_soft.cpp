@@ -65,6 +65,7 @@
 
 #include <granlayer/checkpoint/checkpoint_file.hpp>
 #include <granlayer/checkpoint/state_archive.hpp>
+#include <granlayer/collision/frictional_spring_dashpot.hpp>
 #include <granlayer/collision/restitution.hpp>
 #include <granlayer/collision/spring_dashpot.hpp>
 #include <granlayer/core/random.hpp>
@@ -101,18 +102,20 @@ using programs::within;
 
 namespace {
 
-/// The paper's vibrated layer (rough spheres, spring-dashpot contacts) with the three parts the
-/// command line chooses.
-template <class BodyForce, class Plates, class Probe>
+/// The paper's vibrated layer (rough spheres, spring-dashpot contacts: `Contact`, the paper's
+/// SpringDashpot or, with --mu, FrictionalSpringDashpot) with the parts the command line
+/// chooses.
+template <class BodyForce, class Plates, class Probe, class Contact>
 struct Layer : SoftSpherePolicies<> {
   using body_force = BodyForce;
   using plates = Plates;
   using probe = Probe;
+  using collision = Contact;
 };
 /// The same layer between still plates, driven by pair kicks drawn by `Rule` (GlobalKick or
 /// LocalKick).
-template <class BodyForce, class Probe, class Rule>
-struct KickedLayer : Layer<BodyForce, StillPlates<>, Probe> {
+template <class BodyForce, class Probe, class Rule, class Contact>
+struct KickedLayer : Layer<BodyForce, StillPlates<>, Probe, Contact> {
   using forcing = TimedKicks<Rule>;
 };
 
@@ -146,6 +149,8 @@ struct Scene {
   double gamma_s = 200;
   std::optional<double> wall_young, wall_gamma_n, wall_gamma_s;  // default: the sphere values
   std::optional<double> restitution, contact_time;  // sphere–sphere e and t_c (s)
+  // Coulomb friction, with --mu only: μ_w defaults to μ, k_t and k_tw (1/s²) to 2/7 Y, 2/7 Y_w.
+  std::optional<double> mu, mu_wall, tangential_stiffness, wall_tangential_stiffness;
   double steps_per_contact = TimeStepOptions<>{}.steps_per_contact;
   double skin = TimeStepOptions<>{}.skin;
   double overlap_limit = TimeStepOptions<>{}.overlap_limit;  // σ
@@ -171,7 +176,8 @@ struct Scene {
             kick_rate, young, gamma_n, gamma_s, wall_young, wall_gamma_n, wall_gamma_s,
             restitution, contact_time,
             steps_per_contact, skin, overlap_limit, time, settle, sample_every, seed, threads,
-            thread_shares, material_density, bin, mapped);
+            thread_shares, material_density, bin, mapped, mu, mu_wall, tangential_stiffness,
+            wall_tangential_stiffness);
     if constexpr (Archive::reading) {
       fields = mapped ? std::optional<std::string>(std::string()) : std::nullopt;
     }
@@ -184,7 +190,8 @@ const std::string soft_checkpoint_kind = "granlayer-soft/";
 /// What the command line leads to, before anything runs.
 struct Setup {
   Slab<> slab;
-  SpringDashpot<> contacts;
+  SpringDashpot<> contacts;  // the normal law and the shear, with friction or without
+  std::optional<FrictionalSpringDashpot<>> friction;  // with --mu
   double amplitude = 0;  // m
   double mass = 0;       // kg
   TimedKickOptions kicks;  // with a kick forcing: m/s, pair kicks per second per sphere
@@ -238,6 +245,29 @@ SpringDashpot<> contacts_of(const Scene& scene) {
                       .plate_shear = scene.wall_gamma_s.value_or(scene.gamma_s)};
   law.validate();
   return law;
+}
+
+// With --mu, the contact law with Coulomb friction on top of `viscous`.
+std::optional<FrictionalSpringDashpot<>> friction_of(const Scene& scene,
+                                                     const SpringDashpot<>& viscous) {
+  if (!scene.mu) return std::nullopt;
+  FrictionalSpringDashpot<> law = FrictionalSpringDashpot<>::with_friction(
+      viscous, *scene.mu, scene.mu_wall.value_or(*scene.mu));
+  law.tangential_stiffness = scene.tangential_stiffness.value_or(law.tangential_stiffness);
+  law.plate_tangential_stiffness =
+      scene.wall_tangential_stiffness.value_or(law.plate_tangential_stiffness);
+  law.validate();
+  return law;
+}
+
+// The contact law of a scene run with `Contact`.
+template <class Contact>
+Contact law_of(const Setup& setup) {
+  if constexpr (std::is_same_v<Contact, FrictionalSpringDashpot<>>) {
+    return *setup.friction;
+  } else {
+    return setup.contacts;
+  }
 }
 
 // The flags that mean nothing with the forcing chosen: the kick flags without kicks, the plates'
@@ -296,6 +326,19 @@ Setup setup_of(const Scene& scene) {
                                 true, scene.gap, "--gap");
   programs::check_layered_start("--n, --l", setup.slab, Index(scene.n));
   setup.contacts = contacts_of(scene);
+  setup.friction = friction_of(scene, setup.contacts);
+  if (setup.friction) {
+    // Before anything is written: the tangential springs can set a tighter limit than the
+    // normal ones (the spheres here always spin).
+    detail::require_stable_step(*setup.friction, /*rotates=*/true,
+                                setup.friction->contact_time() / scene.steps_per_contact,
+                                scene.steps_per_contact);
+  }
+  if (setup.friction && scene.threads > 1) {
+    throw ParameterError("threads", "value " + std::to_string(scene.threads) +
+                                        " with --mu is outside [1, 1]: friction keeps each "
+                                        "contact's history, on one thread");
+  }
   if (kicking(scene)) {
     setup.kicks = {.kick = scene.kick.value_or(default_kick),
                    .rate = scene.kick_rate.value_or(default_kick_rate)};
@@ -447,7 +490,7 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     engine.emplace(typename Engine::Setup{
         .geometry = setup.slab,
         .particles = std::move(store),
-        .collision = setup.contacts,
+        .collision = law_of<typename Policies::collision>(setup),
         .options = {.steps_per_contact = scene.steps_per_contact,
                     .skin = scene.skin,
                     .threads = scene.threads,
@@ -623,45 +666,57 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
   return out;
 }
 
-template <class BodyForce, class Plates>
+template <class BodyForce, class Plates, class Contact>
 Results with_probe(const Scene& scene, const Setup& setup, programs::RunControl& control,
                    const CheckpointContents* resumed) {
   if (scene.fields) {
-    return run<Layer<BodyForce, Plates, PlateWorkMap<>>>(scene, setup, control, resumed);
+    return run<Layer<BodyForce, Plates, PlateWorkMap<>, Contact>>(scene, setup, control, resumed);
   }
-  return run<Layer<BodyForce, Plates, PlateWorkTotals<>>>(scene, setup, control, resumed);
+  return run<Layer<BodyForce, Plates, PlateWorkTotals<>, Contact>>(scene, setup, control,
+                                                                   resumed);
 }
 
-template <class BodyForce, class Rule>
+template <class BodyForce, class Rule, class Contact>
 Results with_kicks(const Scene& scene, const Setup& setup, programs::RunControl& control,
                    const CheckpointContents* resumed) {
   if (scene.fields) {
-    return run<KickedLayer<BodyForce, PlateWorkMap<>, Rule>>(scene, setup, control, resumed);
+    return run<KickedLayer<BodyForce, PlateWorkMap<>, Rule, Contact>>(scene, setup, control,
+                                                                      resumed);
   }
-  return run<KickedLayer<BodyForce, PlateWorkTotals<>, Rule>>(scene, setup, control, resumed);
+  return run<KickedLayer<BodyForce, PlateWorkTotals<>, Rule, Contact>>(scene, setup, control,
+                                                                       resumed);
 }
 
 // The plates vibrate, or stand still (amplitude 0, or a kick forcing, whose scenes are only
 // instantiated with still plates).
-template <class BodyForce>
+template <class BodyForce, class Contact>
 Results with_plates(const Scene& scene, const Setup& setup, programs::RunControl& control,
                     const CheckpointContents* resumed) {
   if (scene.forcing == "global-kick") {
-    return with_kicks<BodyForce, GlobalKick>(scene, setup, control, resumed);
+    return with_kicks<BodyForce, GlobalKick, Contact>(scene, setup, control, resumed);
   }
   if (scene.forcing == "local-kick") {
-    return with_kicks<BodyForce, LocalKick>(scene, setup, control, resumed);
+    return with_kicks<BodyForce, LocalKick, Contact>(scene, setup, control, resumed);
   }
   if (setup.amplitude > 0) {
-    return with_probe<BodyForce, VibratedPlates<>>(scene, setup, control, resumed);
+    return with_probe<BodyForce, VibratedPlates<>, Contact>(scene, setup, control, resumed);
   }
-  return with_probe<BodyForce, StillPlates<>>(scene, setup, control, resumed);
+  return with_probe<BodyForce, StillPlates<>, Contact>(scene, setup, control, resumed);
+}
+
+template <class Contact>
+Results with_gravity(const Scene& scene, const Setup& setup, programs::RunControl& control,
+                     const CheckpointContents* resumed) {
+  if (scene.gravity > 0) return with_plates<Gravity<>, Contact>(scene, setup, control, resumed);
+  return with_plates<NoGravity, Contact>(scene, setup, control, resumed);
 }
 
 Results dispatch(const Scene& scene, const Setup& setup, programs::RunControl& control,
                  const CheckpointContents* resumed) {
-  if (scene.gravity > 0) return with_plates<Gravity<>>(scene, setup, control, resumed);
-  return with_plates<NoGravity>(scene, setup, control, resumed);
+  if (setup.friction) {
+    return with_gravity<FrictionalSpringDashpot<>>(scene, setup, control, resumed);
+  }
+  return with_gravity<SpringDashpot<>>(scene, setup, control, resumed);
 }
 
 void write_fields(const std::string& path, const std::vector<FieldRow>& fields) {
@@ -712,6 +767,16 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
                   ", \"kick\": %.10g, \"kick_rate\": %.10g, \"kicks\": %td, \"power_kicks\": %.10g",
                   setup.kicks.kick, setup.kicks.rate, r.kicks, r.power_kicks);
   }
+  // The friction's coefficients and springs, with --mu only.
+  char friction_json[256] = "";
+  if (setup.friction) {
+    const FrictionalSpringDashpot<>& f = *setup.friction;
+    std::snprintf(friction_json, sizeof friction_json,
+                  ", \"mu\": %.10g, \"mu_wall\": %.10g, \"tangential_stiffness\": %.10g, "
+                  "\"wall_tangential_stiffness\": %.10g",
+                  f.friction, f.plate_friction, f.tangential_stiffness,
+                  f.plate_tangential_stiffness);
+  }
   if (json) {
     std::printf(
         "{\"n\": %td, \"l\": %.10g, \"gap\": %.10g, \"diameter\": %.10g, \"lx\": %.10g, "
@@ -719,7 +784,7 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
         "\"gamma_accel\": %s, \"gravity\": %.10g, \"forcing\": \"%s\"%s, \"young\": %.10g, "
         "\"gamma_n\": %.10g, "
         "\"gamma_s\": %.10g, \"wall_young\": %.10g, \"wall_gamma_n\": %.10g, "
-        "\"wall_gamma_s\": %.10g, \"restitution\": %.10g, \"wall_restitution\": %.10g, "
+        "\"wall_gamma_s\": %.10g%s, \"restitution\": %.10g, \"wall_restitution\": %.10g, "
         "\"contact_time\": %.10g, \"wall_contact_time\": %.10g, \"steps_per_contact\": %.10g, "
         "\"skin\": %.10g, \"overlap_limit\": %.10g, \"max_overlap\": %.10g, \"dt\": %.10g, "
         "\"settle\": %.10g, \"time\": %.10g, "
@@ -737,7 +802,8 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
         r.n, scene.l, scene.gap, scene.diameter, setup.slab.lx, setup.slab.height, density,
         scene.frequency, setup.amplitude, gamma_accel.c_str(), scene.gravity,
         scene.forcing.c_str(), kicks_json, law.sphere.young,
-        law.sphere.damping, law.shear, law.plate.young, law.plate.damping, law.plate_shear, e,
+        law.sphere.damping, law.shear, law.plate.young, law.plate.damping, law.plate_shear,
+        friction_json, e,
         e_wall, tc, tc_wall, scene.steps_per_contact, scene.skin, scene.overlap_limit,
         r.max_overlap, r.dt, scene.settle, scene.time,
         scene.sample_every, r.samples, static_cast<unsigned long long>(scene.seed), r.threads,
@@ -763,6 +829,11 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
   }
   std::printf("contacts: e = %.4f (wall %.4f), t_c = %.4g s (wall %.4g s); dt = %.4g s\n", e,
               e_wall, tc, tc_wall, r.dt);
+  if (setup.friction) {
+    std::printf("friction: mu = %.4g (wall %.4g), k_t = %.4g 1/s^2 (wall %.4g 1/s^2)\n",
+                setup.friction->friction, setup.friction->plate_friction,
+                setup.friction->tangential_stiffness, setup.friction->plate_tangential_stiffness);
+  }
   std::printf("averaged %.4g s after %.4g s: %td steps in %.3f s (%.3f M particle-steps/s, "
               "%d thread%s), %.3f s in all\n",
               scene.time, scene.settle, r.steps, r.wall_seconds, rate / 1e6, r.threads,
@@ -802,7 +873,9 @@ std::string flag_of(const std::string& parameter) {
       {"steps_per_contact", "--steps-per-contact"}, {"skin", "--skin"},
       {"overlap_limit", "--overlap-limit"}, {"kick", "--kick"}, {"kick_rate", "--kick-rate"},
       {"threads", "--threads"}, {"bin_size", "--bin"}, {"duration", "--time"},
-      {"trajectory", "--trajectory"}};
+      {"trajectory", "--trajectory"}, {"mu", "--mu"}, {"mu_wall", "--mu-wall"},
+      {"tangential_stiffness", "--tangential-stiffness"},
+      {"wall_tangential_stiffness", "--wall-tangential-stiffness"}};
   const auto found = flags.find(parameter);
   return found == flags.end() ? std::string() : found->second;
 }
@@ -873,6 +946,24 @@ int main(int argc, char** argv) {
     derived->excludes(young_option);
     derived->excludes(gamma_n_option);
   }
+  auto* mu_option = app.add_option("--mu", scene.mu,
+                                   "sphere-sphere Coulomb friction coefficient: turns on friction "
+                                   "with tangential springs (one thread only); default: none")
+                        ->check(within(0, 1e3));
+  app.add_option("--mu-wall", scene.mu_wall,
+                 "sphere-plate friction coefficient, with --mu; default: mu")
+      ->check(within(0, 1e3))
+      ->needs(mu_option);
+  app.add_option("--tangential-stiffness", scene.tangential_stiffness,
+                 "sphere-sphere tangential spring k_t per unit mass (1/s^2), with --mu; "
+                 "default: 2/7 Y")
+      ->check(within(0, 1e15))
+      ->needs(mu_option);
+  app.add_option("--wall-tangential-stiffness", scene.wall_tangential_stiffness,
+                 "sphere-plate tangential spring k_tw (1/s^2), with --mu; default: 2/7 of the "
+                 "plate's Y")
+      ->check(within(0, 1e15))
+      ->needs(mu_option);
   app.add_option("--steps-per-contact", scene.steps_per_contact,
                  "time steps per (shorter) contact time")
       ->capture_default_str()

@@ -21,7 +21,9 @@
 /// bounds by the whole normal force, spring and dashpot, |F_n| (the dashpot may pull), ξ is
 /// projected into the present tangent plane each step (not rotated: it shortens as the plane
 /// turns), it restarts at zero when a contact opens, and at the cap it is set so that
-/// −k_t ξ − γ_s v_t is the capped force. LAMMPS's usual k_t = 2/7 Y (its `Kt NULL`) gives the
+/// −k_t ξ − γ_s v_t is the capped force. Between spheres the contact point is the middle of
+/// the overlap (LAMMPS's lever for the torque; collision/frictional_kernels.hpp says where
+/// LAMMPS differs). LAMMPS's usual k_t = 2/7 Y (its `Kt NULL`) gives the
 /// tangential oscillation of a pair, 7 k_t, the frequency of the normal one, 2Y (see
 /// step_limit); `with_friction` takes it as the default.
 
