@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "granlayer/collision/concepts.hpp"
+#include "granlayer/collision/frictional_spring_dashpot.hpp"
 #include "granlayer/collision/hard_sphere.hpp"
 #include "granlayer/collision/spring_dashpot.hpp"
 #include "granlayer/dissipation/concepts.hpp"
@@ -187,6 +188,37 @@ TEST_CASE("collision model concepts", "[static][concepts]") {
   STATIC_REQUIRE(std::is_same_v<sphere_state_t<HardSphereCollision<>>, NoSphereState>);
   STATIC_REQUIRE_FALSE(ImpulsiveCollision<PairOnlyRule>);
   STATIC_REQUIRE_FALSE(CollisionModel<int>);
+}
+
+namespace {
+// A law prepared for a step (σ, dt) whose pair kernel forgets the contact's ξ: neither kind.
+struct StepKernelWithoutHistory {
+  template <bool Rotates, bool Dissipation>
+  void apply(const double*, double, const double*, const double*, ContactResult<double>&) const {}
+};
+struct HistoryPlateKernel {
+  template <bool Rotates, bool Dissipation>
+  void apply(double, double, const double*, const double*, double, double*,
+             ContactResult<double>&) const {}
+};
+struct ForgetfulStepLaw : MockSpring {
+  StepKernelWithoutHistory pair_kernel(double, double) const { return {}; }
+  HistoryPlateKernel plate_kernel(double, double) const { return {}; }
+  void pair_kernel(double) const = delete;
+  void plate_kernel(double) const = delete;
+};
+}  // namespace
+
+TEST_CASE("contact laws with history", "[static][concepts]") {
+  STATIC_REQUIRE(ContactForceModel<FrictionalSpringDashpot<double>>);
+  STATIC_REQUIRE(ContactForceModel<FrictionalSpringDashpot<float>>);
+  STATIC_REQUIRE(RemembersContacts<FrictionalSpringDashpot<double>>);
+  STATIC_REQUIRE_FALSE(RemembersContacts<SpringDashpot<double>>);
+  STATIC_REQUIRE_FALSE(RemembersContacts<SmoothSpringDashpot<double>>);
+  STATIC_REQUIRE_FALSE(RemembersContacts<MockSpring>);
+  STATIC_REQUIRE_FALSE(ContactForceModel<ForgetfulStepLaw>);
+  STATIC_REQUIRE(detail::needs_spin<FrictionalSpringDashpot<double>>);
+  STATIC_REQUIRE_FALSE(detail::needs_spin<SpringDashpot<double>>);
 }
 
 TEST_CASE("forcing and dissipation concepts", "[static][concepts]") {

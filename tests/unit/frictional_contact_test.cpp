@@ -1,8 +1,8 @@
-// The frictional spring-dashpot law and the contact history the engine keeps for it: the
-// kernel against the law written out (spring, dashpot, Coulomb cap, LAMMPS's rescaling of ξ),
-// the step limit's tangential bounds, the refusals, the history carried across list renewals
-// pair by pair, and a restart that continues bit for bit with contacts open across the
-// checkpoint and list rebuilds after it.
+// The frictional spring-dashpot law and the contact history the engine keeps for it (its
+// concepts: tests/static/concepts_test.cpp): the kernel against the law written out (spring,
+// dashpot, Coulomb cap, LAMMPS's rescaling of ξ), the step limit's tangential bounds, the
+// refusals, the history carried across list renewals pair by pair, and a restart that
+// continues bit for bit with contacts open across the checkpoint and list rebuilds after it.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -34,10 +34,6 @@ FrictionalSpringDashpot<> frictional(double mu = 0.5, double mu_wall = 0.5) {
 }
 
 }  // namespace
-
-static_assert(ContactForceModel<FrictionalSpringDashpot<>>);
-static_assert(RemembersContacts<FrictionalSpringDashpot<>>);
-static_assert(!RemembersContacts<SpringDashpot<>> && !RemembersContacts<SmoothSpringDashpot<>>);
 
 TEST_CASE("with_friction keeps the viscous law and adds LAMMPS's k_t = 2/7 Y") {
   const auto law = frictional(0.3, 0.2);
