@@ -158,7 +158,8 @@ class StateReader {
   }
   void raw(void* data, std::size_t size) {
     if (size > bytes_.size() - position_) fail("it ends early");
-    std::memcpy(data, bytes_.data() + position_, size);
+    // An empty matrix has no storage: memcpy must not be handed its null pointer, even for 0.
+    if (size > 0) std::memcpy(data, bytes_.data() + position_, size);
     position_ += size;
   }
   // A count read back is checked against the bytes left, so a damaged one cannot make a vector
