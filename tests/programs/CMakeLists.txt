@@ -58,6 +58,16 @@ add_test(NAME runner.hard.rough_walton_periodic COMMAND granlayer-hard --n 300 -
 set_tests_properties(runner.hard.rough_kicked runner.hard.rough_walton_periodic PROPERTIES
   PASS_REGULAR_EXPRESSION "\"max_overlap\": 0[,.e].*\"beta\": 0[.0-9]*, .*\"inertia\": 0\\.4, \"temperature_rotational\": [0-9][^,]*, \"energy_rotational\": [0-9]"
   LABELS runner)
+# Whole numbers are decimal whatever their leading zeros (the parser alone would read 010 as
+# eight): the runs take N = 300, seed 10 and N = 150.
+add_test(NAME runner.hard.decimal_numbers COMMAND granlayer-hard --n 0300 --density 0.7
+  --collisions 02000 --seed 010 --json)
+set_tests_properties(runner.hard.decimal_numbers PROPERTIES
+  PASS_REGULAR_EXPRESSION "^{\"n\": 300, [^\n]*\"seed\": 10, [^\n]*\"collisions_target\": 2000, " LABELS runner)
+add_test(NAME runner.soft.decimal_numbers COMMAND granlayer-soft --n 0150 --l 16 --time 0.002
+  --settle 0 --seed 010 --json)
+set_tests_properties(runner.soft.decimal_numbers PROPERTIES
+  PASS_REGULAR_EXPRESSION "^{\"n\": 150, [^\n]*\"seed\": 10," LABELS runner)
 # The vibrated layer with hard spheres (both neighbour schemes): it runs, keeps the spheres
 # apart and between the plates, and reports granlayer-soft's fields.
 set(hard_vibrated --forcing vibrated --n 300 --density 0.6 --e 0.869 --e-wall 0.905

@@ -59,6 +59,8 @@ if(NOT code EQUAL 0 OR NOT code_soft EQUAL 0)
   message(FATAL_ERROR "refusals.cmake: the checkpoints to resume were not written")
 endif()
 file(WRITE "${inputs}/hard_nan.toml" "n = 300\ndensity = nan\n")
+file(WRITE "${inputs}/hard_resume.toml" "n = 300\ndensity = 0.7\nresume = \"run.ckpt\"\n")
+file(WRITE "${inputs}/points_twice.csv" "e,density,e\n0.95,0.72,0.9\n")
 file(WRITE "${inputs}/soft_inf.toml" "n = 150\nl = 16\nfrequency = inf\n")
 file(WRITE "${inputs}/points.csv" "e,density\n0.95,0.72:0.74:0.01\n0.9,0.80\n")
 
@@ -200,6 +202,15 @@ refusal(hard_sample_every_zero HARD "--sample-every: value 0 is outside \\(0, 10
   ${hd} --sample-every 0)
 refusal(hard_seed_negative HARD "--seed: value -1 is outside \\[0, " ${hd} --seed -1)
 refusal(hard_seed_fraction HARD "--seed[^\n]*1\\.5" ${hd} --seed 1.5)
+# Whole numbers are read in decimal and must fit their type: no 0x prefix, no silent clamp.
+refusal(hard_seed_above_type HARD "--seed: value 18446744073709551616 is outside \\[0, 2\\^64\\)"
+  ${hd} --seed 18446744073709551616)
+refusal(hard_seed_hex HARD "--seed: '0x10' is not a whole number in \\[0, 2\\^64\\)" ${hd} --seed 0x10)
+refusal(hard_n_hex HARD "--n: '0x12c' is not a whole number" --density 0.7 --json --n 0x12c)
+refusal(hard_collisions_above_type HARD "--collisions: value 1e19 is outside \\[0, 2\\^63\\)"
+  ${hd} --collisions 1e19)
+refusal(hard_scene_resume HARD "the key 'resume' cannot be set in a scene file"
+  --scene "${inputs}/hard_resume.toml" --json --checkpoint c.ckpt)
 refusal(hard_equilibrate_negative HARD "--equilibrate: [^\n]*-1[^\n]* 0" ${hd} --equilibrate -1)
 refusal(hard_collisions_fraction HARD "--collisions: [^\n]*1\\.5" --n 300 --density 0.7 --json
   --collisions 1.5)
@@ -302,6 +313,7 @@ refusal(soft_sample_every_zero SOFT "--sample-every: value 0 is outside \\(0, 10
   ${s} --sample-every 0)
 refusal(soft_seed_negative SOFT "--seed: value -1 is outside \\[0, " ${s} --seed -1)
 refusal(soft_threads_zero SOFT "--threads: value 0 is outside \\[1, 1024\\]" ${s} --threads 0)
+refusal(soft_threads_hex SOFT "--threads: '0x2' is not a whole number" ${s} --threads 0x2)
 refusal(soft_material_density_zero SOFT "--material-density: value 0 is outside \\(0, 100000\\]"
   ${s} --material-density 0)
 refusal(soft_bin_above_l SOFT "--bin: value 20 is outside \\(0, 16\\] \\(at most the box side --l\\)"
@@ -406,6 +418,9 @@ refusal(sweep_points_refused_row SWEEP
   --points "${inputs}/points.csv" --forcing global-kick --dissipation global-sink ${w})
 refusal(sweep_points_missing SWEEP "--points: [^\n]*missing\\.csv" ${w} --points "${inputs}/missing.csv")
 refusal(sweep_unknown_flag SWEEP "frobnicate" ${w} --density 0.7 --frobnicate)
+refusal(sweep_points_column_twice SWEEP "--points: [^\n]*points_twice\\.csv, line 1: the column 'e' appears twice"
+  ${w} --points "${inputs}/points_twice.csv")
+refusal(sweep_jobs_hex SWEEP "--jobs: '0x4' is not a whole number" ${w} --density 0.7 --jobs 0x4)
 
 # Every flag of each --help is in that program's table (docs/parameters.md, "## granlayer-X").
 if(NOT EXISTS "${DOCS}")

@@ -2,10 +2,14 @@
 // Validators shared by the runners' command lines.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <string>
+#include <system_error>
+#include <type_traits>
 
 #include <granlayer/core/error.hpp>
 
@@ -41,22 +45,68 @@ inline CLI::Validator positive() {
 }
 inline CLI::Validator non_negative() { return within(0, std::numeric_limits<double>::infinity()); }
 
-// Counts may be written as 2e9: the text becomes the integer it names, which the option's own
-// range check then sees. A fraction or a number beyond 2^63 is refused with the text named.
-inline CLI::Validator whole_number() {
+// The range of integer type T as the docs write it: [0, 2^64), [-2^63, 2^63), ...
+template <class T>
+std::string integer_range_text() {
+  const int bits = std::numeric_limits<T>::digits;  // 64 for uint64, 63 for int64
+  if constexpr (std::is_signed_v<T>) {
+    return "[-2^" + std::to_string(bits) + ", 2^" + std::to_string(bits) + ")";
+  } else {
+    return "[0, 2^" + std::to_string(bits) + ")";
+  }
+}
+
+// A whole number of type T, always read in decimal: a leading zero is ignored (010 is ten, where
+// the parser would read octal) and 0x or 0b prefixes are refused. Counts may also be written as
+// 2e9. The text becomes the integer it names, which the option's own range check then sees; a
+// fraction, or a value beyond what T holds (which the parser would clamp), is refused with the
+// text named and `range`, the option's range as the docs write it (default: T's).
+template <class T = long long>
+CLI::Validator whole_number(std::string range = integer_range_text<T>()) {
+  static_assert(std::is_integral_v<T>);
   return CLI::Validator(
-      [](std::string& text) -> std::string {
-        if (text.find_first_of("eE.") == std::string::npos) return {};
-        double value = 0;
-        try {
-          value = std::stod(text);
-        } catch (const std::exception&) {
-          return "'" + text + "' is not a number";
+      [range](std::string& text) -> std::string {
+        // nan and inf are numbers, just not finite ones.
+        if (text == "nan" || text == "inf" || text == "-inf" || text == "+inf") {
+          return "value " + text + " is outside " + range;
         }
-        if (!(value >= -9.2e18 && value <= 9.2e18) || value != std::floor(value)) {
-          return "'" + text + "' is not a whole number below 2^63";
+        if (text.find_first_of("eE.") != std::string::npos) {
+          double value = 0;
+          std::size_t used = 0;
+          try {
+            value = std::stod(text, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (used == 0 || used != text.size() || !(value == std::floor(value))) {
+            return "'" + text + "' is not a whole number in " + range;
+          }
+          // 2^digits is exact in double; the lowest value of a signed T is too.
+          const double top = std::ldexp(1.0, std::numeric_limits<T>::digits);
+          if (!(value >= double(std::numeric_limits<T>::lowest()) && value < top)) {
+            return "value " + text + " is outside " + range;
+          }
+          text = std::to_string(static_cast<T>(value));
+          return {};
         }
-        text = std::to_string(static_cast<long long>(value));
+        const char* begin = text.data();
+        const char* end = begin + text.size();
+        if (begin != end && *begin == '+') ++begin;
+        // A negative number for an unsigned T is a value out of range, not a malformed one.
+        if constexpr (std::is_unsigned_v<T>) {
+          if (begin != end && *begin == '-' && end - begin > 1 &&
+              std::all_of(begin + 1, end, [](char c) { return c >= '0' && c <= '9'; })) {
+            return "value " + text + " is outside " + range;
+          }
+        }
+        T value{};
+        const auto [stop, error] = std::from_chars(begin, end, value, 10);
+        if (error == std::errc::result_out_of_range) return "value " + text + " is outside " + range;
+        // Within T but outside the option's range: the option's own check says so.
+        if (error != std::errc() || stop != end || begin == end) {
+          return "'" + text + "' is not a whole number in " + range + " (decimal digits, or 2e6 and the like)";
+        }
+        text = std::to_string(value);
         return {};
       },
       "", "whole number");

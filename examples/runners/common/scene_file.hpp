@@ -120,6 +120,13 @@ class SceneFileFormat : public CLI::Config {
                                                     "their dashes: see --help)"
                                                   : "' cannot be set in a scene file"));
       }
+      // A scene file describes a scene; a checkpoint brings its own, and --resume excludes
+      // --scene: the key would otherwise be dropped without a word.
+      if (name == "resume") {
+        throw CLI::ConfigError(at + "the key 'resume' cannot be set in a scene file: a "
+                                    "checkpoint carries its own scene; give --resume FILE on "
+                                    "the command line, without --scene");
+      }
       if (!seen.insert(name).second) {
         throw CLI::ConfigError(at + "'" + std::string(key.str()) + "' sets --" + name +
                                " a second time");

@@ -87,7 +87,7 @@ CLI::Option* add_fields_option(CLI::App& app, T& path, const std::string& only_w
 inline CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed) {
   return app.add_option("--seed", seed, "random seed, a whole number in [0, 2^64)")
       ->capture_default_str()
-      ->check(within(0, 18446744073709551615.0));
+      ->transform(whole_number<std::uint64_t>());
 }
 
 /// --json: one JSON object on stdout instead of the summary.

@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
   CLI::App app{"granlayer-hard: one event-driven hard-sphere scene (units: sigma = m = 1, "
                "initial kT = 1)"};
   auto* n_option = app.add_option("--n", scene.n, "number of spheres")
-                       ->transform(programs::whole_number())
+                       ->transform(programs::whole_number("[1, 100000000]"))
                        ->check(CLI::Range(1L, 100000000L));
   auto* l_option = app.add_option("--l", scene.side, "box side L (sigma); slab: L x L x H")
                        ->check(programs::positive());
@@ -210,11 +210,11 @@ int main(int argc, char** argv) {
       ->check(above_zero_up_to(2.0 / 3.0));
   app.add_option("--equilibrate", scene.equilibrate,
                  "sphere-sphere collisions before measuring; default 20 N")
-      ->transform(programs::whole_number())
+      ->transform(programs::whole_number("[0, 2^63)"))
       ->check(CLI::NonNegativeNumber);
   app.add_option("--collisions", scene.collisions,
                  "sphere-sphere collisions measured (2e6 and the like are fine); default 100 N")
-      ->transform(programs::whole_number())
+      ->transform(programs::whole_number("[0, 2^63)"))
       ->check(CLI::NonNegativeNumber);
   programs::add_seed_option(app, scene.seed);
   app.add_option("--geometry", scene.geometry, "slab or periodic")->capture_default_str()

@@ -887,7 +887,7 @@ int main(int argc, char** argv) {
   CLI::App app{"granlayer-soft: the soft-sphere vibrated layer (SI units; --l, --gap and --bin "
                "in sphere diameters)"};
   app.add_option("--n", scene.n, "number of spheres")->capture_default_str()
-      ->transform(programs::whole_number())
+      ->transform(programs::whole_number("[1, 10000000]"))
       ->check(within(1, 1e7));
   app.add_option("--l", scene.l, "box side L in sigma (L x L, periodic)")->capture_default_str()
       ->check(within(3, 1e4));
@@ -986,6 +986,7 @@ int main(int argc, char** argv) {
   programs::add_seed_option(app, scene.seed);
   app.add_option("--threads", scene.threads, "threads for the force loop (OpenMP builds)")
       ->capture_default_str()
+      ->transform(programs::whole_number<int>("[1, 1024]"))
       ->check(within(1, 1024));
   app.add_option("--thread-shares", scene.thread_shares,
                  "how threads share the layer: equal (repeatable bit for bit) or by-speed "

@@ -156,7 +156,12 @@ std::vector<HardScene> expand_points_file(const std::string& path, const SweepRe
     const std::string where = "--points: " + path + ", line " + std::to_string(number);
     if (header.empty()) {
       header = std::move(fields);
+      std::set<std::string> named;
       for (const std::string& name : header) {
+        if (!named.insert(name).second) {
+          throw ParameterError("--points", where + ": the column '" + name +
+                                               "' appears twice in the header");
+        }
         if (!std::set<std::string>{"density", "e", "e_wall", "forcing", "dissipation", "kick", "seed"}
                  .contains(name)) {
           throw ParameterError("--points", where + ": unknown column '" + name + "' (allowed: density, e, "
@@ -298,7 +303,10 @@ int main(int argc, char** argv) {
                  "kick, seed, and one row per point (or range); other flags apply to every row")
       ->check(CLI::ExistingFile);
   auto* l_option = app.add_option("--l", side, "box side L in sigma (default 40)")->check(positive());
-  app.add_option("--n", n, "number of spheres (instead of --l)")->check(CLI::Range(1L, 100000000L))->excludes(l_option);
+  app.add_option("--n", n, "number of spheres (instead of --l)")
+      ->transform(whole_number("[1, 100000000]"))
+      ->check(CLI::Range(1L, 100000000L))
+      ->excludes(l_option);
   app.add_option("--height", request.base.height, "plate gap H in sigma")->capture_default_str()
       ->check(within(1.0, 10.0));
   app.add_option("--geometry", request.base.geometry, "slab or periodic")->capture_default_str()
@@ -319,6 +327,7 @@ int main(int argc, char** argv) {
                  "pair kicks per sphere-sphere collision, in (0, 1e9]")
       ->capture_default_str()->check(above_zero_up_to(1e9));
   app.add_option("--jobs", jobs, "points run at once (default: the number of cores; under MPI, 1 per rank)")
+      ->transform(whole_number<int>("[1, 4096]"))
       ->check(CLI::Range(1, 4096));
   app.add_option("--shard", shard_text, "K/M: run only points K, K+M, K+2M, ... (0 <= K < M)")
       ->capture_default_str();
