@@ -16,6 +16,7 @@
 #include "granlayer/io/lammps_dump.hpp"
 #include "granlayer/io/trajectory.hpp"
 #include "granlayer/io/trajectory_frame.hpp"
+#include "granlayer/io/whole_file.hpp"
 
 #include "granlayer/geometry/close_packing.hpp"
 #include "granlayer/geometry/concepts.hpp"

@@ -92,6 +92,11 @@ add_test(NAME runner.hard.vibrated_resume
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/vibrated_resume
     -P ${CMAKE_CURRENT_SOURCE_DIR}/vibrated_resume.cmake)
 set_tests_properties(runner.hard.vibrated_resume PROPERTIES LABELS runner)
+add_test(NAME runner.hard.output_targets
+  COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/output_targets
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/output_targets.cmake)
+set_tests_properties(runner.hard.output_targets PROPERTIES LABELS runner)
 # The same with rough spheres in Walton's model: the spins are in the checkpoint and the frames.
 add_test(NAME runner.hard.vibrated_rough_resume
   COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>

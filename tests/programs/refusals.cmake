@@ -59,6 +59,7 @@ if(NOT code EQUAL 0 OR NOT code_soft EQUAL 0)
   message(FATAL_ERROR "refusals.cmake: the checkpoints to resume were not written")
 endif()
 file(WRITE "${inputs}/hard_nan.toml" "n = 300\ndensity = nan\n")
+file(WRITE "${inputs}/hard_empty_checkpoint.toml" "n = 300\ndensity = 0.7\ncheckpoint = \"\"\n")
 file(WRITE "${inputs}/hard_resume.toml" "n = 300\ndensity = 0.7\nresume = \"run.ckpt\"\n")
 file(WRITE "${inputs}/points_twice.csv" "e,density,e\n0.95,0.72,0.9\n")
 file(WRITE "${inputs}/soft_inf.toml" "n = 150\nl = 16\nfrequency = inf\n")
@@ -209,6 +210,15 @@ refusal(hard_seed_hex HARD "--seed: '0x10' is not a whole number in \\[0, 2\\^64
 refusal(hard_n_hex HARD "--n: '0x12c' is not a whole number" --density 0.7 --json --n 0x12c)
 refusal(hard_collisions_above_type HARD "--collisions: value 1e19 is outside \\[0, 2\\^63\\)"
   ${hd} --collisions 1e19)
+# Outputs: an empty path, and two outputs naming one file (by two spellings), are refused first.
+refusal(hard_checkpoint_empty HARD "--checkpoint: the path is empty"
+  --scene "${inputs}/hard_empty_checkpoint.toml" --json)
+refusal(hard_same_output HARD "--checkpoint and --trajectory name the same file"
+  --n 300 --density 0.7 --json --checkpoint ./x.xyz --trajectory x.xyz)
+refusal(soft_same_output SOFT "--fields and --positions name the same file"
+  --n 150 --l 16 --json --fields f.csv --positions f.csv)
+refusal(sweep_same_output SWEEP "--out and --fit-out name the same file"
+  --density 0.7 --n 300 --out o.csv --fit-out o.csv)
 refusal(hard_scene_resume HARD "the key 'resume' cannot be set in a scene file"
   --scene "${inputs}/hard_resume.toml" --json --checkpoint c.ckpt)
 refusal(hard_equilibrate_negative HARD "--equilibrate: [^\n]*-1[^\n]* 0" ${hd} --equilibrate -1)

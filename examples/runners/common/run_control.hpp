@@ -28,6 +28,9 @@ struct RunControl {
 struct RunEnding {
   int interrupted_by = 0;        // the signal that stopped it; 0: it ran to the end
   std::string checkpoint_written;  // the last checkpoint written, "" if none
+  // Why the checkpoint at the end could not be written ("" if it was, or none was asked): the
+  // results are still reported, then the failure.
+  std::string checkpoint_failed;
 };
 
 /// Where an interrupted run writes its checkpoint when --checkpoint was not given.

@@ -1,7 +1,7 @@
 #pragma once
-// Files the runners write whole (maps, positions, fitted windows): written to FILE.tmp and
-// renamed, so FILE is either complete or untouched, and checked for writability before a long run
-// starts. Numbers print as the sweep's CSV prints them.
+// Files the runners write whole (maps, positions, fitted windows, scene files): written to
+// FILE.partial and renamed (io/whole_file.hpp), so FILE is either complete or untouched, and
+// checked for writability before a long run starts. Numbers print as the sweep's CSV prints them.
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -12,15 +12,26 @@
 
 #include <granlayer/core/error.hpp>
 #include <granlayer/core/types.hpp>
+#include <granlayer/io/whole_file.hpp>
 
 namespace granlayer::programs {
 
-// A path given to --fields or --positions must be writable before an hour-long run starts.
+// A path given to --fields or --positions must be writable before an hour-long run starts: not
+// empty, not a directory, and (a regular file or none yet) creatable beside it. A link is
+// checked as what it names; a device or FIFO is taken as it is (opening a FIFO to try it would
+// wait for its reader).
 inline void check_writable(const std::string& flag, const std::string& path) {
-  if (std::filesystem::is_directory(path)) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw ParameterError(flag, "--" + flag + ": the path is empty");
+  std::error_code error;
+  const fs::path target = fs::is_symlink(fs::symlink_status(path, error)) ? fs::weakly_canonical(path, error)
+                                                                         : fs::path(path);
+  const fs::file_status status = fs::status(target, error);
+  if (fs::is_directory(status)) {
     throw ParameterError(flag, "--" + flag + ": " + path + " is a directory");
   }
-  const std::string temporary = path + ".tmp";
+  if (fs::exists(status) && !fs::is_regular_file(status)) return;
+  const std::string temporary = target.string() + ".partial";
   std::FILE* probe = std::fopen(temporary.c_str(), "w");
   if (probe == nullptr) {
     throw ParameterError(flag, "--" + flag + ": cannot write " + temporary + ": " +
@@ -38,19 +49,13 @@ inline std::string csv_number(double value) {
   return text;
 }
 
-/// `text` written to FILE.tmp and renamed: FILE is complete or untouched. Errors name `flag`.
+/// `text` written whole (io/whole_file.hpp): FILE is complete or untouched; a link is followed,
+/// a device or FIFO written to. Errors name `flag`.
 inline void write_file_whole(const std::string& flag, const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  std::FILE* out = std::fopen(temporary.c_str(), "w");
-  if (out == nullptr) {
-    throw RuntimeError("--" + flag + ": cannot write " + temporary + ": " + std::strerror(errno));
-  }
-  bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-  ok = std::fclose(out) == 0 && ok;
-  if (!ok || std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temporary.c_str());
-    throw RuntimeError("--" + flag + ": writing " + path + " failed: " + reason);
+  try {
+    write_whole_file(path, text);
+  } catch (const RuntimeError& error) {
+    throw RuntimeError("--" + flag + ": " + error.what());
   }
 }
 

@@ -21,6 +21,8 @@
 
 #include "common/cli_checks.hpp"
 #include "common/interrupts.hpp"
+#include "common/json_output.hpp"
+#include "common/output_paths.hpp"
 #include "common/run_control.hpp"
 #include "common/run_control_options.hpp"
 #include "common/scene_file.hpp"
@@ -97,7 +99,7 @@ std::string normal_virial(const HardResults& r, const HardScene& scene) {
 void print(const HardResults& r, const HardScene& scene, bool json, const std::string& record) {
   const double cps = r.collisions_per_second();
   if (json) {
-    std::printf(
+    programs::print_json_object(programs::formatted(
         "{\"n\": %td, \"density\": %.10g, \"geometry\": \"%s\", \"height\": %.10g, "
         "\"e\": %.10g, \"e_wall\": %.10g, \"seed\": %llu, \"neighbors\": \"%s\", \"skin\": %.6g, "
         "\"equilibration_collisions\": %lld, \"collisions_target\": %lld, \"collisions\": %lld, \"wall_collisions\": %lld, \"events\": %lld, "
@@ -112,7 +114,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         "\"forcing\": \"%s\", \"dissipation\": \"%s\", \"kick\": %.10g, "
         "\"kicks_per_collision\": %.10g, \"power_in\": %.10g, \"power_out\": %.10g, "
         "\"momentum\": [%.10g, %.10g, %.10g], \"velocity_kurtosis_horizontal\": %.6g, "
-        "\"velocity_kurtosis_vertical\": %.6g, %s%s%s}\n",
+        "\"velocity_kurtosis_vertical\": %.6g, %s%s%s}",
         r.n, r.density, scene.geometry.c_str(), scene.height, scene.e,
         scene.e_wall.value_or(scene.e), static_cast<unsigned long long>(scene.seed),
         scene.neighbors.c_str(), scene.skin,
@@ -128,7 +130,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
         r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical, vibrated_fields(r, scene).c_str(),
-        rough_fields(r, scene).c_str(), record.c_str());
+        rough_fields(r, scene).c_str(), record.c_str()));
     return;
   }
   std::printf("N = %td, rho = %.4f (%s), e = %.3g\n", r.n, r.density, scene.geometry.c_str(), scene.e);
@@ -292,6 +294,11 @@ int main(int argc, char** argv) {
 
   programs::InterruptCatcher interrupts;
   try {
+    programs::check_output_paths(app, {{"checkpoint", control.checkpoint},
+                                       {"trajectory", control.trajectory},
+                                       {"snapshot", snapshot},
+                                       {"fields", fields},
+                                       {"write-scene", scene_out}});
     programs::finish_run_control(control, flags, "collisions");
     if (!control.resume.empty() && scene.collisions >= 0) control.further = scene.collisions;
     if (!snapshot.empty()) programs::check_writable("snapshot", snapshot);
@@ -308,15 +315,21 @@ int main(int argc, char** argv) {
     programs::ProgressMeter meter(stderr, programs::progress_mode(flags), "collisions");
     control.progress = &meter;
     const HardResults results = programs::run_scene(scene, control);
-    if (!snapshot.empty()) programs::write_positions("snapshot", snapshot, results.final_positions);
-    if (!fields.empty()) {
-      if (results.fields.empty()) {
-        throw ParameterError("fields", "--fields: the resumed run is not vibrated; it has no maps");
+    if (!fields.empty() && results.fields.empty()) {
+      throw ParameterError("fields", "--fields: the resumed run is not vibrated; it has no maps");
+    }
+    // The files after the results: a failed write must not cost what the run measured.
+    std::string failed_write;
+    try {
+      if (!snapshot.empty()) programs::write_positions("snapshot", snapshot, results.final_positions);
+      if (!fields.empty()) {
+        std::vector<std::vector<double>> rows;
+        for (const auto& f : results.fields) rows.emplace_back(f.begin(), f.end());
+        programs::write_table("fields", fields,
+                              "x,y,number_density,temperature_horizontal,psi8,power_in", rows);
       }
-      std::vector<std::vector<double>> rows;
-      for (const auto& f : results.fields) rows.emplace_back(f.begin(), f.end());
-      programs::write_table("fields", fields, "x,y,number_density,temperature_horizontal,psi8,power_in",
-                            rows);
+    } catch (const std::exception& error) {
+      failed_write = error.what();
     }
     // A resumed run's scene is the checkpoint's, not the command line's.
     print(results, results.scene, json,
@@ -332,6 +345,23 @@ int main(int argc, char** argv) {
                    results.ending.checkpoint_written.c_str(),
                    results.ending.checkpoint_written.c_str());
       return 128 + signal_number;
+    }
+    // The results are out; then what the run could not do, each with an exit code of its own.
+    if (!programs::stdout_written("granlayer-hard")) return 4;
+    if (!failed_write.empty()) {
+      std::fprintf(stderr, "granlayer-hard: %s\n", failed_write.c_str());
+      return 4;
+    }
+    if (!results.ending.checkpoint_failed.empty()) {
+      std::fprintf(stderr, "granlayer-hard: the final checkpoint was not written: %s\n",
+                   results.ending.checkpoint_failed.c_str());
+      return 4;
+    }
+    if (!results.shortfall.empty()) {
+      std::fprintf(stderr, "granlayer-hard: measured %lld of %lld collisions: %s\n",
+                   static_cast<long long>(results.production_collisions),
+                   static_cast<long long>(results.collisions_target), results.shortfall.c_str());
+      return 3;
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "granlayer-hard: %s\n", error.what());

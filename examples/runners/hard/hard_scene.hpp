@@ -198,6 +198,8 @@ struct HardResults {
   Index bins_x = 0, bins_y = 0;
   HardScene scene;                      // what ran (resolved; from the checkpoint if resumed)
   RunEnding ending;
+  // Why the run measured less than it was asked to, when it ended by itself ("" when it did all).
+  std::string shortfall;
 
   /// Measured collisions per wall-clock second of this process.
   [[nodiscard]] double collisions_per_second() const {
@@ -515,7 +517,11 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
           std::chrono::duration<double>(std::chrono::steady_clock::now() - events_start).count();
       if (!trajectory || !trajectory->due(engine->counts().collisions)) break;
     }
-    if (engine->counts().events() == before) break;  // nothing moves any more
+    if (engine->counts().events() == before) {
+      out.shortfall = "no event is left: the spheres are at rest, or cannot reach one another "
+                      "or a plate";
+      break;
+    }
     const PressureReading p = engine->observer().reading(engine->time(), geometry.lengths(),
                                                          geometry.diameter, PlateGeometry<G>);
     const Matrix3X<double> velocities = engine->velocities();
@@ -555,8 +561,12 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   if (control.progress != nullptr) control.progress->finish();
   if (trajectory && !stop && trajectory->due(engine->counts().collisions)) write_frame();
   if (!stop && !control.checkpoint.empty()) {
-    save(control.checkpoint);
-    out.ending.checkpoint_written = control.checkpoint;
+    try {
+      save(control.checkpoint);
+      out.ending.checkpoint_written = control.checkpoint;
+    } catch (const std::exception& error) {
+      out.ending.checkpoint_failed = error.what();
+    }
   }
   if (trajectory) trajectory->close();
 

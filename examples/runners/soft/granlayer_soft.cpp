@@ -87,6 +87,8 @@
 
 #include "common/cli_checks.hpp"
 #include "common/interrupts.hpp"
+#include "common/json_output.hpp"
+#include "common/output_paths.hpp"
 #include "common/run_checkpoint.hpp"
 #include "common/run_control.hpp"
 #include "common/run_control_options.hpp"
@@ -609,8 +611,12 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
   }
   if (control.progress != nullptr) control.progress->finish();
   if (!stop && !control.checkpoint.empty()) {
-    save(control.checkpoint);
-    out.ending.checkpoint_written = control.checkpoint;
+    try {
+      save(control.checkpoint);
+      out.ending.checkpoint_written = control.checkpoint;
+    } catch (const std::exception& error) {
+      out.ending.checkpoint_failed = error.what();
+    }
   }
   if (trajectory) trajectory->close();
 
@@ -778,7 +784,7 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
                   f.plate_tangential_stiffness);
   }
   if (json) {
-    std::printf(
+    programs::print_json_object(programs::formatted(
         "{\"n\": %td, \"l\": %.10g, \"gap\": %.10g, \"diameter\": %.10g, \"lx\": %.10g, "
         "\"height\": %.10g, \"density\": %.10g, \"frequency\": %.10g, \"amplitude\": %.10g, "
         "\"gamma_accel\": %s, \"gravity\": %.10g, \"forcing\": \"%s\"%s, \"young\": %.10g, "
@@ -798,7 +804,7 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
         "\"power_in_bottom\": %.10g, \"power_in_lid\": %.10g, \"power_drive\": %.10g, "
         "\"power_dissipated_pairs\": %.10g, \"power_dissipated_plates\": %.10g, "
         "\"psi8\": %.10g, \"psi8_local\": %.10g, "
-        "\"fields\": %s, \"bin\": %.10g, \"bins\": [%td, %td], %s}\n",
+        "\"fields\": %s, \"bin\": %.10g, \"bins\": [%td, %td], %s}",
         r.n, scene.l, scene.gap, scene.diameter, setup.slab.lx, setup.slab.height, density,
         scene.frequency, setup.amplitude, gamma_accel.c_str(), scene.gravity,
         scene.forcing.c_str(), kicks_json, law.sphere.young,
@@ -814,7 +820,7 @@ void print(const Results& r, const Scene& scene, const Setup& setup, bool json,
         r.power_in_lid, r.power_drive, r.power_dissipated_pairs, r.power_dissipated_plates,
         r.psi8, r.psi8_local,
         scene.fields ? programs::scene_detail::quoted(*scene.fields).c_str() : "null", scene.bin, r.bins_x,
-        r.bins_y, record.c_str());
+        r.bins_y, record.c_str()));
     return;
   }
   std::printf("N = %td spheres, L = %.4g sigma, H = %.4g sigma, sigma = %.6g m (rho = %.4f)\n",
@@ -1032,6 +1038,11 @@ int main(int argc, char** argv) {
 
   programs::InterruptCatcher interrupts;
   try {
+    programs::check_output_paths(app, {{"checkpoint", control.checkpoint},
+                                       {"trajectory", control.trajectory},
+                                       {"fields", scene.fields.value_or("")},
+                                       {"positions", scene.positions.value_or("")},
+                                       {"write-scene", scene_out}});
     programs::finish_run_control(control, flags, "time steps");
     std::optional<CheckpointContents> resumed;
     if (!control.resume.empty()) {
@@ -1089,6 +1100,12 @@ int main(int argc, char** argv) {
                    results.ending.checkpoint_written.c_str(),
                    results.ending.checkpoint_written.c_str());
       return 128 + signal_number;
+    }
+    if (!programs::stdout_written("granlayer-soft")) return 4;
+    if (!results.ending.checkpoint_failed.empty()) {
+      std::fprintf(stderr, "granlayer-soft: the final checkpoint was not written: %s\n",
+                   results.ending.checkpoint_failed.c_str());
+      return 4;
     }
   } catch (const ParameterError& error) {
     const std::string flag = flag_of(error.parameter());

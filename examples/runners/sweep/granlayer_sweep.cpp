@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "common/cli_checks.hpp"
+#include "common/output_paths.hpp"
 #include "common/scene_file.hpp"
 #include "hard/hard_scene.hpp"
 #include "sweep/sweep_file.hpp"
@@ -344,6 +345,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
+    check_output_paths(app, {{"out", out}, {"fit-out", fit_out}, {"write-scene", scene_out}});
     if (!fit_only.empty()) {
       if (!out.empty() || !request.densities.empty()) {
         throw ParameterError("--fit-only", "--fit-only runs nothing: give no --out or --density with it");

@@ -12,7 +12,8 @@
 /// another library version or by another kind of engine is refused with a RuntimeError that says
 /// which, and nothing is half-loaded. Writing goes to a temporary file in the same directory,
 /// flushed to disk, then renamed over the target: a crash leaves either the old checkpoint or
-/// the new one, never a partial file.
+/// the new one, never a partial file (io/whole_file.hpp, which also says how links, devices and
+/// FIFOs are written).
 
 #include <cstdint>
 #include <cstdio>
@@ -27,6 +28,7 @@
 #include "granlayer/checkpoint/state_archive.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/version.hpp"
+#include "granlayer/io/whole_file.hpp"
 
 namespace granlayer {
 
@@ -97,27 +99,11 @@ inline void write_checkpoint_file(const std::filesystem::path& path, const Check
   const std::uint64_t checksum = detail::fnv1a(bytes);
   bytes.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
 
-  std::filesystem::path temporary = path;
-  temporary += ".partial";
-  auto failed = [&](const std::string& what) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return RuntimeError("granlayer: cannot write the checkpoint " + path.string() + ": " + what);
-  };
-  std::FILE* file = std::fopen(temporary.c_str(), "wb");
-  if (file == nullptr) throw failed("cannot create " + temporary.string());
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size() &&
-                       std::fflush(file) == 0;
-#if defined(__unix__) || defined(__APPLE__)
-  // On disk before the rename, so that a power cut cannot leave a renamed empty file.
-  const bool synced = written && ::fsync(::fileno(file)) == 0;
-#else
-  const bool synced = written;
-#endif
-  if (std::fclose(file) != 0 || !synced) throw failed("writing failed (disk full?)");
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw failed(error.message());
+  try {
+    write_whole_file(path, bytes, /*sync=*/true);
+  } catch (const RuntimeError& error) {
+    throw RuntimeError(std::string("granlayer: the checkpoint ") + error.what());
+  }
 }
 
 /// Reads and checks a checkpoint file. Throws RuntimeError if it is missing, damaged, or written
