@@ -58,6 +58,17 @@ add_test(NAME runner.hard.rough_walton_periodic COMMAND granlayer-hard --n 300 -
 set_tests_properties(runner.hard.rough_kicked runner.hard.rough_walton_periodic PROPERTIES
   PASS_REGULAR_EXPRESSION "\"max_overlap\": 0[,.e].*\"beta\": 0[.0-9]*, .*\"inertia\": 0\\.4, \"temperature_rotational\": [0-9][^,]*, \"energy_rotational\": [0-9]"
   LABELS runner)
+# A run stops at its collision target, checked at every event, and samples from the rate where
+# the measurement starts: free cooling from the first collision, and a layer heated by large
+# kicks, both measure exactly what they were asked, with samples.
+add_test(NAME runner.hard.free_cooling_target COMMAND granlayer-hard --geometry periodic --n 1000
+  --density 0.190986 --e 0.95 --equilibrate 0 --collisions 3000 --json)
+add_test(NAME runner.hard.heated_target COMMAND granlayer-hard --n 300 --density 0.7 --e 0.9
+  --forcing global-kick --kick 100 --collisions 2000 --json)
+set_tests_properties(runner.hard.free_cooling_target PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"collisions\": 3000, [^\n]*\"samples\": [1-9]" LABELS runner)
+set_tests_properties(runner.hard.heated_target PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"collisions\": 2000, [^\n]*\"samples\": [1-9]" LABELS runner)
 # Whole numbers are decimal whatever their leading zeros (the parser alone would read 010 as
 # eight): the runs take N = 300, seed 10 and N = 150.
 add_test(NAME runner.hard.decimal_numbers COMMAND granlayer-hard --n 0300 --density 0.7

@@ -219,6 +219,9 @@ refusal(soft_same_output SOFT "--fields and --positions name the same file"
   --n 150 --l 16 --json --fields f.csv --positions f.csv)
 refusal(sweep_same_output SWEEP "--out and --fit-out name the same file"
   --density 0.7 --n 300 --out o.csv --fit-out o.csv)
+refusal(hard_sample_every_beyond_run HARD
+  "--sample-every 1000000: a sample every 300000000 collisions[^\n]*no sample would be taken"
+  ${hd} --sample-every 1e6)
 refusal(hard_scene_resume HARD "the key 'resume' cannot be set in a scene file"
   --scene "${inputs}/hard_resume.toml" --json --checkpoint c.ckpt)
 refusal(hard_equilibrate_negative HARD "--equilibrate: [^\n]*-1[^\n]* 0" ${hd} --equilibrate -1)

@@ -331,12 +331,17 @@ struct Measurement {
   std::optional<LayerFields<double>> fields;  // the snapshots' maps
   std::vector<double> map_work;               // per bin: both plates' work per unit area
   BlockAverage temperature_rot;               // rough vibrated scenes (σ²/s²)
+  // The sample interval under way: its end in simulated time (-1: none open), its start, and
+  // (no rate known yet: no equilibration) the collision count that ends the first one.
+  double next_sample = -1, interval_start = 0;
+  std::int64_t first_interval_end = 0;
 
   template <class Archive>
   void visit_state(Archive& archive) {
     archive(measuring, sample_interval, e0, c0, start_time, psi8, lateral, normal, normal_plate,
             kurtosis_h, kurtosis_v, injected, dissipated, trajectory, temperature_h,
-            temperature_v, plate_work, lifted, fields, map_work, temperature_rot);
+            temperature_v, plate_work, lifted, fields, map_work, temperature_rot, next_sample,
+            interval_start, first_interval_end);
   }
 };
 
@@ -481,9 +486,11 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       if (moved) continue;  // else nothing moves any more: measure what there is
     }
     const std::int64_t done = engine->counts().collisions;
-    const double rate = done > 0 ? double(done) / engine->time() : 1.0;
     m.measuring = true;
-    m.sample_interval = scene.sample_every * double(n) / rate;
+    // The first interval is counted in collisions (sample_every × N) and its length in time
+    // sets the others: the rate where the measurement starts, whatever came before (a heating
+    // or cooling equilibration, or none: free cooling from the first collision).
+    m.sample_interval = 0;
     if constexpr (vibrated) {
       m.sample_interval = 1 / (samples_per_period * engine->plates().frequency);
       const XYBins<double>& bins = engine->probe().bins();
@@ -502,17 +509,33 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     if (scene.time) return engine->time() - m.start_time >= *scene.time * (1 - 1e-12);
     return engine->counts().collisions - m.c0 >= production;
   };
+  // The collision target is checked at every event (run_until's limit): a run stops at it.
+  // Samples end whole intervals only; an interval the target (or a checkpoint at the end) leaves
+  // open is continued by a resumed run, not restarted, so a run in parts is the run in one.
+  const std::int64_t target =
+      scene.time ? std::numeric_limits<std::int64_t>::max() : m.c0 + production;
   while (!stop && !measured_enough()) {
-    engine->start_measurement();
+    if (m.next_sample < 0) {
+      engine->start_measurement();
+      m.interval_start = engine->time();
+      if (m.sample_interval > 0) {
+        m.next_sample = engine->time() + m.sample_interval;
+        if (scene.time) m.next_sample = std::min(m.next_sample, m.start_time + *scene.time);
+      } else {
+        m.next_sample = std::numeric_limits<double>::infinity();
+        m.first_interval_end =
+            engine->counts().collisions + std::max<std::int64_t>(1, std::llround(scene.sample_every * double(n)));
+      }
+    }
+    const bool counted = m.sample_interval <= 0;  // the first interval, in collisions
+    const std::int64_t limit = counted ? std::min(target, m.first_interval_end) : target;
     const std::int64_t before = engine->counts().events();
-    double sample_time = engine->time() + m.sample_interval;
-    if (scene.time) sample_time = std::min(sample_time, m.start_time + *scene.time);
     // Frames at exact collision counts: stopping at one and going on changes nothing.
     while (true) {
       if (trajectory && trajectory->due(engine->counts().collisions)) write_frame();
       const auto events_start = std::chrono::steady_clock::now();
-      engine->run_until(sample_time, trajectory ? trajectory->next_frame()
-                                                : std::numeric_limits<std::int64_t>::max());
+      engine->run_until(m.next_sample,
+                        trajectory ? std::min(limit, trajectory->next_frame()) : limit);
       out.wall_seconds_events +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - events_start).count();
       if (!trajectory || !trajectory->due(engine->counts().collisions)) break;
@@ -522,6 +545,13 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
                       "or a plate";
       break;
     }
+    // Stopped by a count: the first counted interval is complete; the target leaves an interval
+    // open, with no partial sample.
+    if (engine->counts().collisions >= limit) {
+      if (!counted || engine->counts().collisions < m.first_interval_end) continue;
+      m.sample_interval = engine->time() - m.interval_start;
+    }
+    m.next_sample = -1;
     const PressureReading p = engine->observer().reading(engine->time(), geometry.lengths(),
                                                          geometry.diameter, PlateGeometry<G>);
     const Matrix3X<double> velocities = engine->velocities();
@@ -864,6 +894,18 @@ inline HardScene resolve(HardScene scene) {
     }
   }
   if (scene.forcing != "none" && !scene.vibrated()) scene.kick = scene.kick.value_or(default_kick);
+  // Samples come every sample_every × N collisions: a measurement shorter than one has none.
+  const double per_sample = scene.sample_every * double(n);
+  if (!scene.vibrated() && scene.collisions > 0 && double(scene.collisions) < per_sample) {
+    throw ParameterError("sample-every",
+                         "--sample-every " + detail::format_value(scene.sample_every) +
+                             ": a sample every " + detail::format_value(per_sample) +
+                             " collisions (x N = " + std::to_string(n) + "), more than the " +
+                             std::to_string(scene.collisions) +
+                             " measured (--collisions): no sample would be taken; allowed: up "
+                             "to --collisions / N = " +
+                             detail::format_value(double(scene.collisions) / double(n)));
+  }
   return scene;
 }
 

@@ -288,7 +288,8 @@ class EventDrivenEngine {
     }
   }
 
-  /// Runs until simulated time `t` (absolute); spheres are synchronised to `t` afterwards. With
+  /// Runs until simulated time `t` (absolute); spheres are synchronised to `t` afterwards (an
+  /// infinite `t` runs until the collision limit, or until no event is left). With
   /// `collision_limit`, stops earlier, at the event where the sphere–sphere collision count
   /// reaches it (the time is then that event's): calling again goes on exactly as one call
   /// would have.
@@ -297,6 +298,8 @@ class EventDrivenEngine {
     while (true) {
       if (counts_.collisions >= collision_limit) return;
       const ScheduledEvent next = queue_.next();
+      // Nothing left to happen and no end in time: the clock stays at the last event.
+      if (next.particle == no_particle && !std::isfinite(t)) return;
       if (next.particle == no_particle || real_time_of(offset_ + next.time) > t) {
         // Never beyond the next event, where the rounding of the conversions could put `t`.
         double until = internal_time_of(t) - offset_;
