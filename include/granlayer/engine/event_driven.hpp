@@ -298,9 +298,9 @@ class EventDrivenEngine {
     while (true) {
       if (counts_.collisions >= collision_limit) return;
       const ScheduledEvent next = queue_.next();
-      // Nothing left to happen and no end in time: the clock stays at the last event.
-      if (next.particle == no_particle && !std::isfinite(t)) return;
       if (next.particle == no_particle || real_time_of(offset_ + next.time) > t) {
+        // Nothing left to happen and no end in time: the clock stays at the last event.
+        if (next.particle == no_particle && !std::isfinite(t)) return;
         // Never beyond the next event, where the rounding of the conversions could put `t`.
         double until = internal_time_of(t) - offset_;
         if (next.particle != no_particle) until = std::min(until, next.time);
