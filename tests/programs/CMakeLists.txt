@@ -75,6 +75,12 @@ add_test(NAME runner.hard.decimal_numbers COMMAND granlayer-hard --n 0300 --dens
   --collisions 02000 --seed 010 --json)
 set_tests_properties(runner.hard.decimal_numbers PROPERTIES
   PASS_REGULAR_EXPRESSION "^{\"n\": 300, [^\n]*\"seed\": 10, [^\n]*\"collisions_target\": 2000, " LABELS runner)
+# Threads that would mostly wait (more than the cores, or few spheres each) are said so.
+add_test(NAME runner.soft.threads_warning COMMAND granlayer-soft --n 150 --l 16 --time 0.0005
+  --settle 0 --threads 4 --json)
+set_tests_properties(runner.soft.threads_warning PROPERTIES
+  PASS_REGULAR_EXPRESSION "warning: --threads 4 for 150 spheres[^\n]*will mostly wait"
+  ENVIRONMENT OMP_WAIT_POLICY=PASSIVE LABELS runner)
 add_test(NAME runner.soft.decimal_numbers COMMAND granlayer-soft --n 0150 --l 16 --time 0.002
   --settle 0 --seed 010 --json)
 set_tests_properties(runner.soft.decimal_numbers PROPERTIES

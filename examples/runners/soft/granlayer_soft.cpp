@@ -60,6 +60,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -340,6 +341,18 @@ Setup setup_of(const Scene& scene) {
     throw ParameterError("threads", "value " + std::to_string(scene.threads) +
                                         " with --mu is outside [1, 1]: friction keeps each "
                                         "contact's history, on one thread");
+  }
+  // Accepted, but said: threads beyond the cores, or with few spheres each, mostly wait for one
+  // another, and the run can be many times slower than on one thread.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  if (scene.threads > 1 && (unsigned(scene.threads) > cores || scene.n < 64 * scene.threads)) {
+    std::fprintf(stderr,
+                 "granlayer-soft: warning: --threads %d for %ld spheres on %u cores: %s; the "
+                 "threads will mostly wait for one another (one thread per core and 64 spheres "
+                 "or more per thread run well)\n",
+                 scene.threads, static_cast<long>(scene.n), cores,
+                 unsigned(scene.threads) > cores ? "more threads than cores"
+                                                 : "fewer than 64 spheres per thread");
   }
   if (kicking(scene)) {
     setup.kicks = {.kick = scene.kick.value_or(default_kick),
