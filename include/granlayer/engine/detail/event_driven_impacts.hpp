@@ -144,10 +144,9 @@ struct EventDrivenImpacts {
     e.accounts_.lifted += 0.5 * (rebound * rebound - restituted * restituted);
     // A lifted sphere's hop already keeps it off the plate for about tc: its landing is not
     // made elastic by the TC model, so a resting sphere feels the plate's friction at every
-    // hop (the hop lasts tc to rounding, which would otherwise make every other one elastic).
-    const double tc_mark = e.last_collision_[std::size_t(i)];
-    finish_plate_collision(e, i, plate, before, e.rotational_energy_of(i) - spin_before);
-    if (lifted) e.last_collision_[std::size_t(i)] = tc_mark;
+    // hop (the hop lasts tc to rounding, which would otherwise make most of them elastic).
+    finish_plate_collision(e, i, plate, before, e.rotational_energy_of(i) - spin_before,
+                           /*opens_tc_window=*/!lifted);
   }
 
   static void hit_plate_now(E& e, Index i, int plate)
@@ -163,7 +162,8 @@ struct EventDrivenImpacts {
     const PlateChange<double> change = ask_rule_at_plate(e, i, plate, before, f, 0.0);
     s.v += change.velocity;
     if constexpr (E::keeps_energy_accounts) e.accounts_.dissipated += f * f * change.lost;
-    finish_plate_collision(e, i, plate, before, e.rotational_energy_of(i) - spin_before);
+    finish_plate_collision(e, i, plate, before, e.rotational_energy_of(i) - spin_before,
+                           /*opens_tc_window=*/true);
   }
 
   // The collision rule's answer for sphere i at `plate`, moving at `velocity` relative to it
@@ -190,12 +190,12 @@ struct EventDrivenImpacts {
 
   // What every plate collision ends with, still or moving plate alike, once sphere i's velocity
   // has changed from `before` (stored units) and its rotational energy by `spin_gain` (real
-  // units; 0 without spins): the observer and the probe told, the sphere's bookkeeping, the
-  // forcing's hook, and its next event.
+  // units; 0 without spins): the observer and the probe told, the sphere's bookkeeping (its TC
+  // time, unless `opens_tc_window` is false), the forcing's hook, and its next event.
   static void finish_plate_collision(E& e, Index i, int plate, const Vec3<double>& before,
-                                     double spin_gain) {
+                                     double spin_gain, bool opens_tc_window) {
     Sphere& s = e.sphere(i);
-    e.last_collision_[std::size_t(i)] = e.clock_;
+    if (opens_tc_window) e.last_collision_[std::size_t(i)] = e.clock_;
     const double f = e.scale();
     if constexpr (Observer::active) {
       e.observer_.velocity_changed(e.time(), before * f, s.v * f);
