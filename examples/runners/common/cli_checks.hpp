@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <type_traits>
@@ -14,6 +15,20 @@
 #include <granlayer/core/error.hpp>
 
 namespace granlayer::programs {
+
+// `text` read whole as a number (std::stod, which also takes nan and inf), or nothing if it is
+// not one or has text after it.
+inline std::optional<double> whole_text_number(const std::string& text) {
+  double value = 0;
+  std::size_t used = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) return std::nullopt;
+  return value;
+}
 
 // A finite value in an interval, with a message that names it (CLI11's Range prints its bounds
 // to six decimals, so a lower bound of 1e-9 would read as 0, and lets nan through). `open_low`:
@@ -23,14 +38,9 @@ inline CLI::Validator within(double lo, double hi, bool open_low = false) {
                             (std::isinf(hi) ? std::string("inf)") : detail::format_value(hi) + "]");
   return CLI::Validator(
       [lo, hi, open_low, range](std::string& text) -> std::string {
-        double value = 0;
-        std::size_t used = 0;
-        try {
-          value = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size()) return "'" + text + "' is not a number in " + range;
+        const std::optional<double> number = whole_text_number(text);
+        if (!number) return "'" + text + "' is not a number in " + range;
+        const double value = *number;
         if (!(std::isfinite(value) && (open_low ? value > lo : value >= lo) && value <= hi)) {
           return "value " + text + " is outside " + range;
         }
@@ -71,16 +81,11 @@ CLI::Validator whole_number(std::string range = integer_range_text<T>()) {
           return "value " + text + " is outside " + range;
         }
         if (text.find_first_of("eE.") != std::string::npos) {
-          double value = 0;
-          std::size_t used = 0;
-          try {
-            value = std::stod(text, &used);
-          } catch (const std::exception&) {
-            used = 0;
-          }
-          if (used == 0 || used != text.size() || !(value == std::floor(value))) {
+          const std::optional<double> number = whole_text_number(text);
+          if (!number || !(*number == std::floor(*number))) {
             return "'" + text + "' is not a whole number in " + range;
           }
+          const double value = *number;
           // 2^digits is exact in double; the lowest value of a signed T is too.
           const double top = std::ldexp(1.0, std::numeric_limits<T>::digits);
           if (!(value >= double(std::numeric_limits<T>::lowest()) && value < top)) {
