@@ -109,6 +109,11 @@ add_test(NAME runner.hard.vibrated_resume
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/vibrated_resume
     -P ${CMAKE_CURRENT_SOURCE_DIR}/vibrated_resume.cmake)
 set_tests_properties(runner.hard.vibrated_resume PROPERTIES LABELS runner)
+add_test(NAME runner.hard.stall_and_signal
+  COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/stall_and_signal
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/stall_and_signal.cmake)
+set_tests_properties(runner.hard.stall_and_signal PROPERTIES LABELS "runner;stability")
 add_test(NAME runner.hard.output_targets
   COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/output_targets

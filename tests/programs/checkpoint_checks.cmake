@@ -25,7 +25,9 @@ set(w "${WORK_DIR}")
 # Scenes that run for several seconds here, so that the interrupt lands mid-run.
 if(KIND STREQUAL "hard")
   set(collisions 3000000)
-  set(scene_without_length --n 500 --density 0.72 --e 0.95 --forcing global-kick)
+  # Samples 300 000 collisions apart: the interrupt lands inside an interval, which the resumed
+  # run continues.
+  set(scene_without_length --n 500 --density 0.72 --e 0.95 --forcing global-kick --sample-every 600)
   set(scene ${scene_without_length} --collisions ${collisions})
   # The resumed run continues the interrupted run's trajectory file.
   set(outputs_ref --trajectory "${w}/reference.xyz" --every 250000)

@@ -62,6 +62,11 @@ file(WRITE "${inputs}/hard_nan.toml" "n = 300\ndensity = nan\n")
 file(WRITE "${inputs}/hard_empty_checkpoint.toml" "n = 300\ndensity = 0.7\ncheckpoint = \"\"\n")
 file(WRITE "${inputs}/hard_resume.toml" "n = 300\ndensity = 0.7\nresume = \"run.ckpt\"\n")
 file(WRITE "${inputs}/points_twice.csv" "e,density,e\n0.95,0.72,0.9\n")
+# A 10 MB value and key: refusals quote their start and length, not all of them.
+string(REPEAT "x" 10000000 ten_megabytes)
+file(WRITE "${inputs}/long_value.toml" "n = 300\ndensity = 0.7\ngeometry = \"${ten_megabytes}\"\n")
+file(WRITE "${inputs}/long_key.toml" "n = 300\ndensity = 0.7\n${ten_megabytes} = 1\n")
+unset(ten_megabytes)
 file(WRITE "${inputs}/soft_inf.toml" "n = 150\nl = 16\nfrequency = inf\n")
 file(WRITE "${inputs}/points.csv" "e,density\n0.95,0.72:0.74:0.01\n0.9,0.80\n")
 
@@ -92,7 +97,7 @@ refusal(hard_density_nan_in_scene HARD "--density: value nan is outside \\(0, in
   --scene "${inputs}/hard_nan.toml" --json --checkpoint c.ckpt)
 refusal(hard_no_size HARD "give --n or --l" --density 0.7 --json)
 refusal(hard_n_and_l HARD "--n excludes --l|--l excludes --n" ${hd} --l 20)
-refusal(hard_n_zero HARD "--n: [^\n]*0[^\n]*1[^\n]*100000000" --n 0 --density 0.7 --json)
+refusal(hard_n_zero HARD "--n: value 0 is outside \\[1, 1e8\\]" --n 0 --density 0.7 --json)
 refusal(hard_n_fraction HARD "--n: [^\n]*1\\.5" --n 1.5 --density 0.7 --json)
 refusal(hard_box_from_n_too_small HARD
   "--n 1 with --density 0\\.5: box side 1\\.069[0-9]* is outside \\(4\\.8, inf\\)[^\n]*neighbour lists"
@@ -118,8 +123,8 @@ refusal(hard_e_wall_periodic HARD "--e-wall 0\\.8 needs plates[^\n]*--geometry s
 refusal(hard_beta_above_one HARD "--beta: value 1\\.5 is outside \\[-1, 1\\]" ${hd} --beta 1.5)
 refusal(hard_beta_nan HARD "--beta: value nan is outside \\[-1, 1\\]" ${hd} --beta nan)
 refusal(hard_beta_wall_below HARD "--beta-wall: value -1\\.2 is outside \\[-1, 1\\]" ${hd} --beta-wall -1.2)
-refusal(hard_mu_negative HARD "--mu: value -0\\.1 is outside \\[0, 1000000\\]" ${hd} --beta 0 --mu -0.1)
-refusal(hard_mu_wall_inf HARD "--mu-wall: value inf is outside \\[0, 1000000\\]" ${hd} --beta 0 --mu-wall inf)
+refusal(hard_mu_negative HARD "--mu: value -0\\.1 is outside \\[0, 1e6\\]" ${hd} --beta 0 --mu -0.1)
+refusal(hard_mu_wall_inf HARD "--mu-wall: value inf is outside \\[0, 1e6\\]" ${hd} --beta 0 --mu-wall inf)
 refusal(hard_inertia_above HARD "--inertia: value 0\\.7 is outside \\(0, 0\\.666" ${hd} --beta 0 --inertia 0.7)
 refusal(hard_inertia_zero HARD "--inertia: value 0 is outside \\(0, 0\\.666" ${hd} --beta 0 --inertia 0)
 refusal(hard_mu_smooth HARD "--mu describes rough spheres; allowed only with --beta or --beta-wall above -1"
@@ -171,20 +176,25 @@ refusal(hard_frequency_without_vibrated HARD
   ${hd} --frequency 50)
 refusal(hard_fields_without_vibrated HARD "--fields: the maps come with --forcing vibrated"
   ${hd} --fields f.csv)
-refusal(hard_frequency_zero HARD "--frequency: value 0 is outside \\(0, 1000000\\]" ${hv} --frequency 0)
-refusal(hard_gamma_accel_negative HARD "--gamma-accel: value -1 is outside \\[0, 1000\\]"
+refusal(hard_frequency_zero HARD "--frequency: value 0 is outside \\(0, 1e6\\]" ${hv} --frequency 0)
+refusal(hard_gamma_accel_negative HARD "--gamma-accel: value -1 is outside \\[0, 1e3\\]"
   ${hv} --gamma-accel -1)
-refusal(hard_gravity_zero HARD "--gravity: value 0 is outside \\(0, 1000000\\]" ${hv} --gravity 0)
+refusal(hard_gravity_zero HARD "--gravity: value 0 is outside \\(0, 1e6\\]" ${hv} --gravity 0)
 refusal(hard_diameter_nan HARD "--diameter: value nan is outside \\(0, 1\\]" ${hv} --diameter nan)
-refusal(hard_settle_negative HARD "--settle: value -1 is outside \\[0, 1000000000\\]" ${hv} --settle -1)
-refusal(hard_time_inf HARD "--time: value inf is outside \\(0, 1000000000\\]" ${hv} --time inf)
+refusal(hard_settle_negative HARD "--settle: value -1 is outside \\[0, 1e9\\]" ${hv} --settle -1)
+refusal(hard_time_inf HARD "--time: value inf is outside \\(0, 1e9\\]" ${hv} --time inf)
 refusal(hard_settle_and_equilibrate HARD "give --settle \\(seconds\\) or --equilibrate \\(collisions\\), not both"
   ${hv} --settle 0.1 --equilibrate 10)
 refusal(hard_time_and_collisions HARD "give --time \\(seconds\\) or --collisions, not both"
   ${hv} --time 0.1 --collisions 10)
-refusal(hard_bin_above_side HARD "--bin 1000 is outside \\(0, L\\] with L = 16\\.9"
+refusal(hard_bin_above_side HARD "--bin: value 1000 is outside \\[L/8192, L\\] = \\[0\\.00206[0-9]*, 16\\.9"
   ${hv} --bin 1000)
-refusal(hard_bin_zero HARD "--bin: value 0 is outside \\(0, 1000000000\\]" ${hv} --bin 0)
+refusal(hard_bin_too_many HARD "--bin: value 1e-6 is outside \\[L/8192, L\\]" ${hv} --bin 1e-6)
+refusal(hard_kicks_per_collision_above HARD "--kicks-per-collision: value 1e4 is outside \\(0, 100\\]"
+  ${hd} --e 0.9 --forcing global-kick --kicks-per-collision 1e4)
+refusal(hard_collisions_negative_range HARD "--collisions: value -1 is outside \\[0, 2\\^63\\)"
+  ${hd} --collisions -1)
+refusal(hard_bin_zero HARD "--bin: value 0 is outside \\(0, 1e9\\]" ${hv} --bin 0)
 refusal(hard_dissipation_unknown HARD "--dissipation: [^\n]*friction[^\n]*inelastic,global-sink"
   ${hd} --dissipation friction)
 refusal(hard_geometry_unknown HARD "--geometry: [^\n]*box[^\n]*slab,periodic" ${hd} --geometry box)
@@ -193,13 +203,13 @@ refusal(hard_skin_zero HARD "--skin: value 0 is outside \\(0, 1\\]" ${hd} --skin
 refusal(hard_skin_nan HARD "--skin: value nan is outside \\(0, 1\\]" ${hd} --skin nan)
 refusal(hard_tc_negative HARD "--tc: value -1 is outside \\[0, inf\\)" ${hd} --tc -1)
 refusal(hard_tc_nan HARD "--tc: value nan is outside \\[0, inf\\)" ${hd} --tc nan)
-refusal(hard_kick_zero HARD "--kick: value 0 is outside \\(0, 1000000\\]"
+refusal(hard_kick_zero HARD "--kick: value 0 is outside \\(0, 1e6\\]"
   ${hd} --e 0.9 --forcing global-kick --kick 0)
-refusal(hard_kick_nan HARD "--kick: value nan is outside \\(0, 1000000\\]"
+refusal(hard_kick_nan HARD "--kick: value nan is outside \\(0, 1e6\\]"
   ${hd} --e 0.9 --forcing global-kick --kick nan)
-refusal(hard_kicks_per_collision_inf HARD "--kicks-per-collision: value inf is outside \\(0, 1000000000\\]"
+refusal(hard_kicks_per_collision_inf HARD "--kicks-per-collision: value inf is outside \\(0, 100\\]"
   ${hd} --e 0.9 --forcing global-kick --kicks-per-collision inf)
-refusal(hard_sample_every_zero HARD "--sample-every: value 0 is outside \\(0, 1000000\\]"
+refusal(hard_sample_every_zero HARD "--sample-every: value 0 is outside \\(0, 1e6\\]"
   ${hd} --sample-every 0)
 refusal(hard_seed_negative HARD "--seed: value -1 is outside \\[0, " ${hd} --seed -1)
 refusal(hard_seed_fraction HARD "--seed[^\n]*1\\.5" ${hd} --seed 1.5)
@@ -224,7 +234,7 @@ refusal(hard_sample_every_beyond_run HARD
   ${hd} --sample-every 1e6)
 refusal(hard_scene_resume HARD "the key 'resume' cannot be set in a scene file"
   --scene "${inputs}/hard_resume.toml" --json --checkpoint c.ckpt)
-refusal(hard_equilibrate_negative HARD "--equilibrate: [^\n]*-1[^\n]* 0" ${hd} --equilibrate -1)
+refusal(hard_equilibrate_negative HARD "--equilibrate: value -1 is outside \\[0, 2\\^63\\)" ${hd} --equilibrate -1)
 refusal(hard_collisions_fraction HARD "--collisions: [^\n]*1\\.5" --n 300 --density 0.7 --json
   --collisions 1.5)
 refusal(hard_checkpoint_every_text HARD
@@ -248,6 +258,10 @@ refusal(hard_snapshot_directory HARD "--snapshot: [^\n]*inputs is a directory"
 refusal(hard_quiet_and_progress HARD "--quiet excludes --progress|--progress excludes --quiet"
   ${hd} --quiet --progress)
 refusal(hard_unknown_flag HARD "frobnicate" ${hd} --frobnicate)
+refusal(hard_scene_long_value HARD "--geometry: x+\\.\\.\\. \\(10000000 characters\\) not in \\{slab,periodic\\}"
+  --scene "${inputs}/long_value.toml" --json --checkpoint c.ckpt)
+refusal(hard_scene_long_key HARD "unknown key 'x+\\.\\.\\. \\(10000002 characters\\)"
+  --scene "${inputs}/long_key.toml" --json --checkpoint c.ckpt)
 
 # granlayer-soft: 150 spheres for 0.03 s (a few seconds) if a refusal fails to happen.
 set(s_out --json --write-scene s.toml --checkpoint c.ckpt --trajectory t.xyz --fields f.csv
@@ -263,18 +277,18 @@ refusal(soft_close_packing_of_gap SOFT
 refusal(soft_layered_start SOFT
   "--n, --l: 515 spheres at density 1\\.1495[0-9]* do not fit the layered start[^\n]*at most 512"
   --n 515 --l 16 ${st})
-refusal(soft_n_zero SOFT "--n: value 0 is outside \\[1, 10000000\\]" --n 0 --l 16 ${st})
-refusal(soft_n_nan SOFT "--n: value nan is outside \\[1, 10000000\\]" --n nan --l 16 ${st})
-refusal(soft_l_below_three SOFT "--l: value 2 is outside \\[3, 10000\\]" --n 1 --l 2 ${st})
-refusal(soft_l_nan SOFT "--l: value nan is outside \\[3, 10000\\]" --n 1 --l nan ${st})
+refusal(soft_n_zero SOFT "--n: value 0 is outside \\[1, 1e7\\]" --n 0 --l 16 ${st})
+refusal(soft_n_nan SOFT "--n: value nan is outside \\[1, 1e7\\]" --n nan --l 16 ${st})
+refusal(soft_l_below_three SOFT "--l: value 2 is outside \\[3, 1e4\\]" --n 1 --l 2 ${st})
+refusal(soft_l_nan SOFT "--l: value nan is outside \\[3, 1e4\\]" --n 1 --l nan ${st})
 refusal(soft_gap_below_one SOFT "--gap: value 0\\.9 is outside \\[1, 10\\]" ${s} --gap 0.9)
 refusal(soft_gap_inf SOFT "--gap: value inf is outside \\[1, 10\\]" ${s} --gap inf)
 refusal(soft_diameter_zero SOFT "--diameter: value 0 is outside \\(0, 1\\]" ${s} --diameter 0)
-refusal(soft_frequency_zero SOFT "--frequency: value 0 is outside \\(0, 1000000\\]" ${s} --frequency 0)
-refusal(soft_frequency_nan SOFT "--frequency: value nan is outside \\(0, 1000000\\]" ${s} --frequency nan)
-refusal(soft_frequency_inf_in_scene SOFT "--frequency: value inf is outside \\(0, 1000000\\]"
+refusal(soft_frequency_zero SOFT "--frequency: value 0 is outside \\(0, 1e6\\]" ${s} --frequency 0)
+refusal(soft_frequency_nan SOFT "--frequency: value nan is outside \\(0, 1e6\\]" ${s} --frequency nan)
+refusal(soft_frequency_inf_in_scene SOFT "--frequency: value inf is outside \\(0, 1e6\\]"
   --scene "${inputs}/soft_inf.toml" ${st})
-refusal(soft_gamma_accel_negative SOFT "--gamma-accel: value -1 is outside \\[0, 1000\\]"
+refusal(soft_gamma_accel_negative SOFT "--gamma-accel: value -1 is outside \\[0, 1e3\\]"
   ${s} --gamma-accel -1)
 refusal(soft_amplitude_negative SOFT "--amplitude: value -1e-4 is outside \\[0, 1\\]" ${s} --amplitude -1e-4)
 refusal(soft_gamma_accel_and_amplitude SOFT "--gamma-accel excludes --amplitude|--amplitude excludes --gamma-accel"
@@ -282,23 +296,23 @@ refusal(soft_gamma_accel_and_amplitude SOFT "--gamma-accel excludes --amplitude|
 refusal(soft_gamma_accel_without_gravity SOFT
   "--gamma-accel 3 is the plate acceleration in units of g and means nothing with --gravity 0"
   ${s} --gravity 0)
-refusal(soft_gravity_negative SOFT "--gravity: value -9\\.8 is outside \\[0, 10000\\]" ${s} --gravity -9.8)
-refusal(soft_gravity_nan SOFT "--gravity: value nan is outside \\[0, 10000\\]" ${s} --gravity nan)
-refusal(soft_young_zero SOFT "--young: value 0 is outside \\(0, 1e\\+15\\]" ${s} --young 0)
-refusal(soft_young_inf SOFT "--young: value inf is outside \\(0, 1e\\+15\\]" ${s} --young inf)
-refusal(soft_gamma_n_negative SOFT "--gamma-n: value -1 is outside \\[0, 1000000000\\]" ${s} --gamma-n -1)
+refusal(soft_gravity_negative SOFT "--gravity: value -9\\.8 is outside \\[0, 1e4\\]" ${s} --gravity -9.8)
+refusal(soft_gravity_nan SOFT "--gravity: value nan is outside \\[0, 1e4\\]" ${s} --gravity nan)
+refusal(soft_young_zero SOFT "--young: value 0 is outside \\(0, 1e15\\]" ${s} --young 0)
+refusal(soft_young_inf SOFT "--young: value inf is outside \\(0, 1e15\\]" ${s} --young inf)
+refusal(soft_gamma_n_negative SOFT "--gamma-n: value -1 is outside \\[0, 1e9\\]" ${s} --gamma-n -1)
 refusal(soft_gamma_n_overdamped SOFT "--gamma-n: [^\n]*overdamps" ${s} --gamma-n 5000)
-refusal(soft_gamma_s_nan SOFT "--gamma-s: value nan is outside \\[0, 1000000000\\]" ${s} --gamma-s nan)
-refusal(soft_wall_young_zero SOFT "--wall-young: value 0 is outside \\(0, 1e\\+15\\]" ${s} --wall-young 0)
-refusal(soft_wall_gamma_n_negative SOFT "--wall-gamma-n: value -1 is outside \\[0, 1000000000\\]"
+refusal(soft_gamma_s_nan SOFT "--gamma-s: value nan is outside \\[0, 1e9\\]" ${s} --gamma-s nan)
+refusal(soft_wall_young_zero SOFT "--wall-young: value 0 is outside \\(0, 1e15\\]" ${s} --wall-young 0)
+refusal(soft_wall_gamma_n_negative SOFT "--wall-gamma-n: value -1 is outside \\[0, 1e9\\]"
   ${s} --wall-gamma-n -1)
-refusal(soft_wall_gamma_s_inf SOFT "--wall-gamma-s: value inf is outside \\[0, 1000000000\\]"
+refusal(soft_wall_gamma_s_inf SOFT "--wall-gamma-s: value inf is outside \\[0, 1e9\\]"
   ${s} --wall-gamma-s inf)
-refusal(soft_mu_negative SOFT "--mu: value -0\\.1 is outside \\[0, 1000\\]" ${s} --mu -0.1)
-refusal(soft_mu_wall_nan SOFT "--mu-wall: value nan is outside \\[0, 1000\\]" ${s} --mu 0.5 --mu-wall nan)
+refusal(soft_mu_negative SOFT "--mu: value -0\\.1 is outside \\[0, 1e3\\]" ${s} --mu -0.1)
+refusal(soft_mu_wall_nan SOFT "--mu-wall: value nan is outside \\[0, 1e3\\]" ${s} --mu 0.5 --mu-wall nan)
 refusal(soft_mu_wall_without_mu SOFT "--mu-wall requires --mu" ${s} --mu-wall 0.5)
 refusal(soft_tangential_stiffness_negative SOFT
-  "--tangential-stiffness: value -1 is outside \\[0, 1e\\+15\\]" ${s} --mu 0.5 --tangential-stiffness -1)
+  "--tangential-stiffness: value -1 is outside \\[0, 1e15\\]" ${s} --mu 0.5 --tangential-stiffness -1)
 refusal(soft_wall_tangential_stiffness_without_mu SOFT "--wall-tangential-stiffness requires --mu"
   ${s} --wall-tangential-stiffness 1e6)
 refusal(soft_mu_with_threads SOFT "--threads: value 2 with --mu is outside \\[1, 1\\]"
@@ -312,26 +326,28 @@ refusal(soft_restitution_and_young SOFT "--restitution excludes --young|--young 
   ${s} --restitution 0.9 --young 1e7)
 refusal(soft_contact_time_and_gamma_n SOFT "--contact-time excludes --gamma-n|--gamma-n excludes --contact-time"
   ${s} --contact-time 1e-3 --gamma-n 100)
-refusal(soft_contact_time_short SOFT "--contact-time: value 1e-8 is outside \\[1e-07, 1\\]"
+refusal(soft_contact_time_short SOFT "--contact-time: value 1e-8 is outside \\[1e-7, 1\\]"
   ${s} --contact-time 1e-8)
-refusal(soft_steps_per_contact_one SOFT "--steps-per-contact: value 1 is outside \\[2, 1000000\\]"
+refusal(soft_steps_per_contact_one SOFT "--steps-per-contact: value 1 is outside \\[2, 1e6\\]"
   ${s} --steps-per-contact 1)
 refusal(soft_skin_negative SOFT "--skin: value -0\\.1 is outside \\[0, 2\\]" ${s} --skin -0.1)
 refusal(soft_overlap_limit_zero SOFT "--overlap-limit: value 0 is outside \\(0, 1\\]" ${s} --overlap-limit 0)
-refusal(soft_time_zero SOFT "--time: value 0 is outside \\(0, 1000000\\]" --n 150 --l 16 --time 0 ${s_out})
-refusal(soft_time_inf SOFT "--time: value inf is outside \\(0, 1000000\\]" --n 150 --l 16 --time inf ${s_out})
-refusal(soft_settle_negative SOFT "--settle: value -1 is outside \\[0, 1000000\\]"
+refusal(soft_time_zero SOFT "--time: value 0 is outside \\(0, 1e6\\]" --n 150 --l 16 --time 0 ${s_out})
+refusal(soft_time_inf SOFT "--time: value inf is outside \\(0, 1e6\\]" --n 150 --l 16 --time inf ${s_out})
+refusal(soft_settle_negative SOFT "--settle: value -1 is outside \\[0, 1e6\\]"
   --n 150 --l 16 --time 0.02 --settle -1 ${s_out})
-refusal(soft_sample_every_zero SOFT "--sample-every: value 0 is outside \\(0, 1000000\\]"
+refusal(soft_sample_every_zero SOFT "--sample-every: value 0 is outside \\(0, 1e6\\]"
   ${s} --sample-every 0)
 refusal(soft_seed_negative SOFT "--seed: value -1 is outside \\[0, " ${s} --seed -1)
 refusal(soft_threads_zero SOFT "--threads: value 0 is outside \\[1, 1024\\]" ${s} --threads 0)
 refusal(soft_threads_hex SOFT "--threads: '0x2' is not a whole number" ${s} --threads 0x2)
-refusal(soft_material_density_zero SOFT "--material-density: value 0 is outside \\(0, 100000\\]"
+refusal(soft_material_density_zero SOFT "--material-density: value 0 is outside \\(0, 1e5\\]"
   ${s} --material-density 0)
-refusal(soft_bin_above_l SOFT "--bin: value 20 is outside \\(0, 16\\] \\(at most the box side --l\\)"
+refusal(soft_bin_above_l SOFT "--bin: value 20 is outside \\[L/8192, L\\] = \\[0\\.001953125, 16\\] sigma"
   ${s} --bin 20)
-refusal(soft_bin_zero SOFT "--bin: value 0 is outside \\(0, 10000\\]" ${s} --bin 0)
+refusal(soft_bin_too_many SOFT "--bin: value 1e-6 is outside \\[L/8192, L\\] = \\[0\\.001953125, 16\\] sigma"
+  ${s} --bin 1e-6)
+refusal(soft_bin_zero SOFT "--bin: value 0 is outside \\(0, 1e4\\]" ${s} --bin 0)
 refusal(soft_checkpoint_every_text SOFT
   "--checkpoint-every: 'often' is neither a number of time steps in \\(0, 1e15\\] nor a duration"
   ${s} --checkpoint-every often)
@@ -352,11 +368,11 @@ refusal(soft_kick_with_vibrated SOFT
   ${s} --kick 0.02)
 refusal(soft_kick_rate_with_vibrated SOFT "--kick-rate 50 given with --forcing vibrated; allowed only"
   ${s} --forcing vibrated --kick-rate 50)
-refusal(soft_kick_zero SOFT "--kick: value 0 is outside \\(0, 1000\\]" ${s} --forcing global-kick --kick 0)
-refusal(soft_kick_nan SOFT "--kick: value nan is outside \\(0, 1000\\]" ${s} --forcing local-kick --kick nan)
-refusal(soft_kick_rate_zero SOFT "--kick-rate: value 0 is outside \\(0, 1e\\+12\\]"
+refusal(soft_kick_zero SOFT "--kick: value 0 is outside \\(0, 1e3\\]" ${s} --forcing global-kick --kick 0)
+refusal(soft_kick_nan SOFT "--kick: value nan is outside \\(0, 1e3\\]" ${s} --forcing local-kick --kick nan)
+refusal(soft_kick_rate_zero SOFT "--kick-rate: value 0 is outside \\(0, 1e12\\]"
   ${s} --forcing global-kick --kick-rate 0)
-refusal(soft_kick_rate_inf SOFT "--kick-rate: value inf is outside \\(0, 1e\\+12\\]"
+refusal(soft_kick_rate_inf SOFT "--kick-rate: value inf is outside \\(0, 1e12\\]"
   ${s} --forcing global-kick --kick-rate inf)
 refusal(soft_kick_rate_above_one_per_step SOFT
   "--kick-rate: [^\n]*'kick_rate' = 1000000 gives 14\\.06[0-9]* pair kicks per sphere per time step[^\n]*allowed: \\(0, 1/dt\\] = \\(0, 71105\\.0[0-9]*\\]"
@@ -392,7 +408,7 @@ refusal(sweep_range_reversed SWEEP "--density: a range START:STOP:STEP needs STE
 refusal(sweep_range_form SWEEP "--density: a range is START:STOP:STEP, got '0\\.7:0\\.8'" ${w} --density 0.7:0.8)
 refusal(sweep_e_zero SWEEP "--e: value 0 is outside \\(0, 1\\]" ${w} --density 0.7 --e 0.9,0)
 refusal(sweep_e_wall_inf SWEEP "--e-wall: 'inf' is not a number" ${w} --density 0.7 --e-wall inf)
-refusal(sweep_kick_zero SWEEP "--kick: value 0 is outside \\(0, 1000000\\]"
+refusal(sweep_kick_zero SWEEP "--kick: value 0 is outside \\(0, 1e6\\]"
   ${w} --density 0.7 --e 0.9 --forcing global-kick --kick 0)
 refusal(sweep_kick_without_forcing SWEEP "--kick 0\\.2 given without a --forcing" ${w} --density 0.7 --kick 0.2)
 refusal(sweep_forcing_unknown SWEEP "--forcing: 'sideways' is not one of none, global-kick, local-kick, hot-wall"
@@ -411,7 +427,12 @@ refusal(sweep_seed_negative SWEEP "--seed: value -1 is outside \\[0, " ${w} --de
 refusal(sweep_shard_range SWEEP "--shard K/M needs M >= 1 and 0 <= K < M, got '2/2'" ${w} --density 0.7 --shard 2/2)
 refusal(sweep_shard_text SWEEP "--shard: expected K/M \\(two whole numbers\\), got 'half'"
   ${w} --density 0.7 --shard half)
-refusal(sweep_jobs_zero SWEEP "--jobs: [^\n]*0[^\n]*1[^\n]*4096" ${w} --density 0.7 --jobs 0)
+refusal(sweep_jobs_zero SWEEP "--jobs: value 0 is outside \\[1, 4096\\]" ${w} --density 0.7 --jobs 0)
+refusal(sweep_jobs_above SWEEP "--jobs: value 1e5 is outside \\[1, 4096\\]" ${w} --density 0.7 --jobs 1e5)
+refusal(sweep_seed_large SWEEP "--seed: value 18446744073709551616 is outside \\[0, 9e15\\]"
+  ${w} --density 0.7 --seed 18446744073709551616)
+refusal(sweep_out_directory SWEEP "--out: [^\n]*inputs is a directory; give a file name"
+  --density 0.7 --out "${inputs}")
 refusal(sweep_n_and_l SWEEP "--n excludes --l|--l excludes --n" ${w} --density 0.7 --l 20)
 refusal(sweep_l_too_small SWEEP "--l: value 3 is outside \\(4\\.8, inf\\)"
   --l 3 --out o.csv --write-scene s.toml --density 0.5)

@@ -130,6 +130,27 @@ TEST_CASE("a restarted event-driven run continues bit for bit", "[checkpoint]") 
   }
 }
 
+TEST_CASE("a run in pieces of a few events is the run in one call", "[checkpoint]") {
+  // The runners stop every so many events to look at signals and the clock; the pieces must
+  // change nothing. A time end and a collision limit both fall inside a piece somewhere.
+  const Slab<> slab{.lx = 14, .ly = 14, .height = 1.75};
+  auto whole = start<KickedCells>(slab, 300, 0.9, GlobalKick({.kick = 0.05, .per_collision = 0.3}));
+  auto pieces = whole;
+  const double until = whole.time() + 3.0;
+  const std::int64_t limit = 25000;
+  CHECK(whole.run_until(until, limit));
+  int calls = 0;
+  while (!pieces.run_until(until, limit, 97)) ++calls;
+  CHECK(calls > 100);
+  CHECK(pieces.time() == whole.time());
+  CHECK(same_state(pieces, whole));
+  CHECK((pieces.positions() == whole.positions()));
+  // At its end, one more call does nothing and says it is there.
+  const std::int64_t events = pieces.counts().events();
+  CHECK(pieces.run_until(until, limit, 97));
+  CHECK(pieces.counts().events() == events);
+}
+
 TEST_CASE("damaged and mismatched checkpoints are refused", "[checkpoint]") {
   const Slab<> slab{.lx = 14, .ly = 14, .height = 1.75};
   auto engine = start<CoolingLists>(slab, 300, 0.9);

@@ -30,12 +30,41 @@ inline std::optional<double> whole_text_number(const std::string& text) {
   return value;
 }
 
+// `value` as a user would write it: the shortest text that reads back as it, with a plain
+// exponent (1e-6, 1e30, 0.25; not 1e-06 or 1e+30).
+inline std::string number_text(double value) {
+  char buffer[64];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (error != std::errc()) return detail::format_value(value);
+  std::string text(buffer, end);
+  if (const std::size_t e = text.find('e'); e != std::string::npos) {
+    std::size_t digits = e + 1;
+    if (digits < text.size() && text[digits] == '+') text.erase(digits, 1);
+    if (digits < text.size() && text[digits] == '-') ++digits;
+    while (digits + 1 < text.size() && text[digits] == '0') text.erase(digits, 1);
+  }
+  return text;
+}
+
+// A bound of a range as the docs write it: powers of ten from 1e3 up and from 1e-3 down as 1eK
+// (1e9, not 1000000000), other values in the shorter of number_text's form and ten digits (9e15,
+// 4096, 0.25, 0.6666666667).
+inline std::string bound_text(double value) {
+  if (value > 0) {
+    const int exponent = int(std::lround(std::log10(value)));
+    const std::string power = "1e" + std::to_string(exponent);
+    if (std::abs(exponent) >= 3 && std::abs(exponent) < 300 && value == std::stod(power)) return power;
+  }
+  std::string exact = number_text(value), rounded = detail::format_value(value);
+  return exact.size() <= rounded.size() ? exact : rounded;
+}
+
 // A finite value in an interval, with a message that names it (CLI11's Range prints its bounds
 // to six decimals, so a lower bound of 1e-9 would read as 0, and lets nan through). `open_low`:
 // the lower bound is excluded; `hi` may be infinite (no upper bound, but still a finite value).
 inline CLI::Validator within(double lo, double hi, bool open_low = false) {
-  const std::string range = std::string(open_low ? "(" : "[") + detail::format_value(lo) + ", " +
-                            (std::isinf(hi) ? std::string("inf)") : detail::format_value(hi) + "]");
+  const std::string range = std::string(open_low ? "(" : "[") + bound_text(lo) + ", " +
+                            (std::isinf(hi) ? std::string("inf)") : bound_text(hi) + "]");
   return CLI::Validator(
       [lo, hi, open_low, range](std::string& text) -> std::string {
         const std::optional<double> number = whole_text_number(text);
@@ -66,51 +95,63 @@ std::string integer_range_text() {
   }
 }
 
-// A whole number of type T, always read in decimal: a leading zero is ignored (010 is ten, where
-// the parser would read octal) and 0x or 0b prefixes are refused. Counts may also be written as
-// 2e9. The text becomes the integer it names, which the option's own range check then sees; a
-// fraction, or a value beyond what T holds (which the parser would clamp), is refused with the
-// text named and `range`, the option's range as the docs write it (default: T's).
+// `text`, a whole number of type T always read in decimal, into `value`: "" when it is one, else
+// the refusal, naming the text and `range`. A leading zero is ignored (010 is ten, where the
+// parser would read octal), 0x and 0b prefixes are refused, 2e9 is a count; a fraction, or a
+// value beyond what T holds (which the parser would clamp), is refused.
+template <class T>
+std::string read_whole_number(const std::string& text, const std::string& range, T& value) {
+  // nan and inf are numbers, just not finite ones.
+  if (text == "nan" || text == "inf" || text == "-inf" || text == "+inf") {
+    return "value " + text + " is outside " + range;
+  }
+  if (text.find_first_of("eE.") != std::string::npos) {
+    const std::optional<double> number = whole_text_number(text);
+    if (!number || !(*number == std::floor(*number))) {
+      return "'" + text + "' is not a whole number in " + range;
+    }
+    // 2^digits is exact in double; the lowest value of a signed T is too.
+    const double top = std::ldexp(1.0, std::numeric_limits<T>::digits);
+    if (!(*number >= double(std::numeric_limits<T>::lowest()) && *number < top)) {
+      return "value " + text + " is outside " + range;
+    }
+    value = static_cast<T>(*number);
+    return {};
+  }
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  // A negative number for an unsigned T is a value out of range, not a malformed one.
+  if constexpr (std::is_unsigned_v<T>) {
+    if (begin != end && *begin == '-' && end - begin > 1 &&
+        std::all_of(begin + 1, end, [](char c) { return c >= '0' && c <= '9'; })) {
+      return "value " + text + " is outside " + range;
+    }
+  }
+  const auto [stop, error] = std::from_chars(begin, end, value, 10);
+  if (error == std::errc::result_out_of_range) return "value " + text + " is outside " + range;
+  if (error != std::errc() || stop != end || begin == end) {
+    return "'" + text + "' is not a whole number in " + range + " (decimal digits, or 2e6 and the like)";
+  }
+  return {};
+}
+
+// A whole number of type T (read_whole_number): the text becomes the integer it names. `range` is
+// the option's range as the docs write it (default: T's); with `lo` and `hi`, a value outside
+// [lo, hi] is refused too, with the text as given and that range (CLI11's own Range check would
+// print its bounds as long decimals).
 template <class T = long long>
-CLI::Validator whole_number(std::string range = integer_range_text<T>()) {
+CLI::Validator whole_number(std::string range = integer_range_text<T>(),
+                            T lo = std::numeric_limits<T>::lowest(),
+                            T hi = std::numeric_limits<T>::max()) {
   static_assert(std::is_integral_v<T>);
   return CLI::Validator(
-      [range](std::string& text) -> std::string {
-        // nan and inf are numbers, just not finite ones.
-        if (text == "nan" || text == "inf" || text == "-inf" || text == "+inf") {
-          return "value " + text + " is outside " + range;
-        }
-        if (text.find_first_of("eE.") != std::string::npos) {
-          const std::optional<double> number = whole_text_number(text);
-          if (!number || !(*number == std::floor(*number))) {
-            return "'" + text + "' is not a whole number in " + range;
-          }
-          const double value = *number;
-          // 2^digits is exact in double; the lowest value of a signed T is too.
-          const double top = std::ldexp(1.0, std::numeric_limits<T>::digits);
-          if (!(value >= double(std::numeric_limits<T>::lowest()) && value < top)) {
-            return "value " + text + " is outside " + range;
-          }
-          text = std::to_string(static_cast<T>(value));
-          return {};
-        }
-        const char* begin = text.data();
-        const char* end = begin + text.size();
-        if (begin != end && *begin == '+') ++begin;
-        // A negative number for an unsigned T is a value out of range, not a malformed one.
-        if constexpr (std::is_unsigned_v<T>) {
-          if (begin != end && *begin == '-' && end - begin > 1 &&
-              std::all_of(begin + 1, end, [](char c) { return c >= '0' && c <= '9'; })) {
-            return "value " + text + " is outside " + range;
-          }
-        }
+      [range, lo, hi](std::string& text) -> std::string {
         T value{};
-        const auto [stop, error] = std::from_chars(begin, end, value, 10);
-        if (error == std::errc::result_out_of_range) return "value " + text + " is outside " + range;
-        // Within T but outside the option's range: the option's own check says so.
-        if (error != std::errc() || stop != end || begin == end) {
-          return "'" + text + "' is not a whole number in " + range + " (decimal digits, or 2e6 and the like)";
+        if (std::string refusal = read_whole_number(text, range, value); !refusal.empty()) {
+          return refusal;
         }
+        if (value < lo || value > hi) return "value " + text + " is outside " + range;
         text = std::to_string(value);
         return {};
       },

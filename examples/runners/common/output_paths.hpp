@@ -1,7 +1,8 @@
 #pragma once
-// The files a run will write, checked together before it starts: a path given empty is refused
-// (it would fail only after the run), and two outputs naming the same file are refused (one
-// would overwrite the other, or a trajectory would be renamed over by a checkpoint).
+// The files a run will write, checked together before it starts: a path given empty or naming a
+// directory is refused (it would fail only after the run, or with a bare system message), and
+// two outputs naming the same file are refused (one would overwrite the other, or a trajectory
+// would be renamed over by a checkpoint).
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -28,6 +29,9 @@ inline void check_output_paths(const CLI::App& app,
       continue;
     }
     std::error_code error;
+    if (fs::is_directory(path, error)) {
+      throw ParameterError(flag, "--" + flag + ": " + path + " is a directory; give a file name");
+    }
     // The same file by another spelling (./x, a link to x) is the same file.
     fs::path file = fs::weakly_canonical(fs::absolute(path, error), error);
     if (error) file = fs::absolute(path, error).lexically_normal();

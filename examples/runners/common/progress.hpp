@@ -2,7 +2,8 @@
 // A progress line for long runs on a terminal: the phase, how far it has got, the rate and the
 // time left, rewritten in place at most twice a second. Quiet when stderr is not a terminal
 // (logs and pipes get no carriage returns) or with --quiet. The run loop calls update() between
-// samples only, so the hot loop never sees it; benchmarks/runner_progress.cpp measures the cost.
+// samples or pieces of events only, so the hot loop never sees it; benchmarks/runner_progress.cpp
+// measures the cost.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,9 +25,10 @@ class ProgressMeter {
 
   [[nodiscard]] bool enabled() const { return enabled_; }
 
-  /// `done` of `total` in `phase`; rates and the time left are measured from the phase's first
-  /// update, so a resumed run estimates from its own pace.
-  void update(const char* phase, double done, double total) {
+  /// `done` of `total` in `phase`, counted in the meter's unit or in `unit` (a phase set in
+  /// simulated seconds); rates and the time left are measured from the phase's first update, so
+  /// a resumed run estimates from its own pace.
+  void update(const char* phase, double done, double total, const char* unit = nullptr) {
     if (!enabled_) return;
     const auto now = std::chrono::steady_clock::now();
     if (phase != phase_) {
@@ -43,7 +45,7 @@ class ProgressMeter {
     std::string eta = "--:--";
     if (rate > 0) eta = clock_text((total - done) / rate);
     std::fprintf(out_, "\r%s %5.1f%%  %.4g / %.4g %s  %.3g /s  left %s   ", phase, 100 * fraction,
-                 done, total, unit_.c_str(), rate, eta.c_str());
+                 done, total, unit != nullptr ? unit : unit_.c_str(), rate, eta.c_str());
     std::fflush(out_);
     shown_ = true;
   }

@@ -66,8 +66,7 @@ inline void add_run_control_options(CLI::App& app, RunControl& control, RunContr
   app.add_option("--every", control.every,
                  std::string(words.counted) + " between trajectory frames; default " +
                      words.every_default)
-      ->transform(whole_number("[1, 2^63)"))
-      ->check(CLI::Range(std::int64_t(1), std::numeric_limits<std::int64_t>::max()));
+      ->transform(whole_number<std::int64_t>("[1, 2^63)", 1));
   auto* quiet_option = app.add_flag("--quiet", flags.quiet, "no progress line");
   app.add_flag("--progress", flags.progress,
                "show the progress line on stderr even when it is not a terminal")

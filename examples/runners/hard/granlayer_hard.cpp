@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/cli_checks.hpp"
+#include "common/command_line.hpp"
 #include "common/interrupts.hpp"
 #include "common/json_output.hpp"
 #include "common/output_paths.hpp"
@@ -179,8 +180,7 @@ int main(int argc, char** argv) {
   CLI::App app{"granlayer-hard: one event-driven hard-sphere scene (units: sigma = m = 1, "
                "initial kT = 1)"};
   auto* n_option = app.add_option("--n", scene.n, "number of spheres")
-                       ->transform(programs::whole_number("[1, 100000000]"))
-                       ->check(CLI::Range(1L, 100000000L));
+                       ->transform(programs::whole_number<long>("[1, 1e8]", 1, 100000000));
   auto* l_option = app.add_option("--l", scene.side, "box side L (sigma); slab: L x L x H")
                        ->check(programs::positive());
   n_option->excludes(l_option);
@@ -212,12 +212,10 @@ int main(int argc, char** argv) {
       ->check(above_zero_up_to(2.0 / 3.0));
   app.add_option("--equilibrate", scene.equilibrate,
                  "sphere-sphere collisions before measuring; default 20 N")
-      ->transform(programs::whole_number("[0, 2^63)"))
-      ->check(CLI::NonNegativeNumber);
+      ->transform(programs::whole_number<std::int64_t>("[0, 2^63)", 0));
   app.add_option("--collisions", scene.collisions,
                  "sphere-sphere collisions measured (2e6 and the like are fine); default 100 N")
-      ->transform(programs::whole_number("[0, 2^63)"))
-      ->check(CLI::NonNegativeNumber);
+      ->transform(programs::whole_number<std::int64_t>("[0, 2^63)", 0));
   programs::add_seed_option(app, scene.seed);
   app.add_option("--geometry", scene.geometry, "slab or periodic")->capture_default_str()
       ->check(CLI::IsMember({"slab", "periodic"}));
@@ -247,9 +245,9 @@ int main(int argc, char** argv) {
                  "sigma = m = kT0 = 1; global-sink: in units of sqrt(2 T0))")
       ->check(above_zero_up_to(1e6));
   app.add_option("--kicks-per-collision", scene.kicks_per_collision,
-                 "pair kicks per sphere-sphere collision, in [1e-9, 1e9] (global-kick, local-kick)")
+                 "pair kicks per sphere-sphere collision, in (0, 100] (global-kick, local-kick)")
       ->capture_default_str()
-      ->check(above_zero_up_to(1e9));
+      ->check(above_zero_up_to(programs::most_kicks_per_collision));
   app.add_option("--sample-every", scene.sample_every,
                  "sphere-sphere collisions per sphere (x N) between samples of Psi8 and the pressures, "
                  "in (0, 1e6]")
@@ -290,7 +288,7 @@ int main(int argc, char** argv) {
        .frame_fields = "positions, velocities (rough: angular velocities), |psi8_i|",
        .every_default = "N"},
       {"--json", "--snapshot", "--fields", "--collisions"});
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = programs::parse_command_line(app, argc, argv); code >= 0) return code;
 
   programs::InterruptCatcher interrupts;
   try {
@@ -358,9 +356,14 @@ int main(int argc, char** argv) {
       return 4;
     }
     if (!results.shortfall.empty()) {
-      std::fprintf(stderr, "granlayer-hard: measured %lld of %lld collisions: %s\n",
-                   static_cast<long long>(results.production_collisions),
-                   static_cast<long long>(results.collisions_target), results.shortfall.c_str());
+      if (results.scene.time) {  // measured in simulated seconds
+        std::fprintf(stderr, "granlayer-hard: measured %.6g of %.6g s: %s\n", results.measured_time,
+                     *results.scene.time, results.shortfall.c_str());
+      } else {
+        std::fprintf(stderr, "granlayer-hard: measured %lld of %lld collisions: %s\n",
+                     static_cast<long long>(results.production_collisions),
+                     static_cast<long long>(results.collisions_target), results.shortfall.c_str());
+      }
       return 3;
     }
   } catch (const std::exception& error) {

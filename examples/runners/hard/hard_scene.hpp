@@ -61,11 +61,13 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/velocity_distribution.hpp>
 
+#include "common/bin_size.hpp"
 #include "common/paper_layer.hpp"
 #include "common/run_checkpoint.hpp"
 #include "common/run_control.hpp"
 #include "common/start_checks.hpp"
 #include "common/trajectory_output.hpp"
+#include "hard/stalled_clock.hpp"
 
 namespace granlayer::programs {
 
@@ -75,6 +77,10 @@ inline const std::vector<std::string> forcing_names = {"none", "global-kick", "l
 inline const std::vector<std::string> dissipation_names = {"inelastic", "global-sink"};
 /// The kick's standard deviation when none is given (units: see the file comment).
 inline constexpr double default_kick = 0.1;
+/// The most pair kicks per collision the runners take: a collision's kicks are all given before
+/// the next event, so the cost of a collision grows with them (at 1e4, 10^4 collisions took
+/// minutes), and stronger driving is a larger kick.
+inline constexpr double most_kicks_per_collision = 100;
 /// Vibrated scenes: the plates' defaults are granlayer-soft's (common/paper_layer.hpp).
 inline constexpr double vibrated_start_temperature = 1e-4;  // T/m, m²/s²
 inline constexpr double steel_density = 7800;         // kg/m³: powers in W, as granlayer-soft
@@ -448,9 +454,10 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     const std::int64_t collisions = engine->counts().collisions;
     if (control.progress != nullptr) {
       if (scene.time && m.measuring) {
-        control.progress->update("measure", engine->time() - m.start_time, *scene.time);
+        control.progress->update("measure", engine->time() - m.start_time, *scene.time,
+                                 "simulated s");
       } else if (scene.settle && !m.measuring) {
-        control.progress->update("settle", engine->time(), *scene.settle);
+        control.progress->update("settle", engine->time(), *scene.settle, "simulated s");
       } else if (m.measuring) {
         control.progress->update("measure", double(collisions - m.c0), double(production));
       } else {
@@ -460,6 +467,34 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     return serve_checkpoints(control, out.ending, "granlayer-hard", collisions, save);
   };
   control.schedule.start(engine->counts().collisions);
+
+  // The engine runs in pieces of at most this many events (a few milliseconds to a tenth of a
+  // second): between them the run serves signals, checkpoints and the progress line, and looks
+  // for a stalled clock, however long a sample interval or a chunk is.
+  constexpr std::int64_t events_per_piece = std::int64_t(1) << 16;
+  StalledClock clock_watch(n);
+  // Runs to simulated time `t` or the collision count `limit`, whichever comes first (or until no
+  // event is left). True: the run must stop (a signal, or the clock stalled: out.shortfall).
+  auto stalled = [&](std::int64_t count, const char* what) {
+    char why[400];
+    std::snprintf(why, sizeof why,
+                  "the clock stalled at t = %.10g: %lld %s without time advancing "
+                  "(inelastic collapse: with e < 1 and --tc %g collisions come ever faster; "
+                  "the TC model, --tc > 0 as inelastic scenes have by default, avoids it)",
+                  engine->time(), static_cast<long long>(count), what, scene.tc);
+    return std::string(why);
+  };
+  auto advance = [&](double t, std::int64_t limit) {
+    while (true) {
+      const bool reached = engine->run_until(t, limit, events_per_piece);
+      if (clock_watch.stalled(engine->time(), engine->counts().events())) {
+        out.shortfall = stalled(clock_watch.allowance(), "events");
+        return true;
+      }
+      if (reached) return false;
+      if (serve()) return true;
+    }
+  };
 
   // Equilibration in chunks of N collisions, so that interrupts and checkpoints are served.
   bool stop = false;
@@ -475,11 +510,9 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
         if (trajectory->due(engine->counts().collisions)) write_frame();
         chunk = std::min(chunk, trajectory->next_frame() - engine->counts().collisions);
       }
-      if (scene.settle) {
-        engine->run_until(*scene.settle, engine->counts().collisions + chunk);
-      } else {
-        engine->run_collisions(chunk);
-      }
+      const double until = scene.settle ? *scene.settle : std::numeric_limits<double>::infinity();
+      stop = advance(until, engine->counts().collisions + chunk);
+      if (stop) break;
       const bool moved = engine->counts().events() != before;
       stop = serve();
       if (stop) break;
@@ -534,12 +567,12 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     while (true) {
       if (trajectory && trajectory->due(engine->counts().collisions)) write_frame();
       const auto events_start = std::chrono::steady_clock::now();
-      engine->run_until(m.next_sample,
-                        trajectory ? std::min(limit, trajectory->next_frame()) : limit);
+      stop = advance(m.next_sample, trajectory ? std::min(limit, trajectory->next_frame()) : limit);
       out.wall_seconds_events +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - events_start).count();
-      if (!trajectory || !trajectory->due(engine->counts().collisions)) break;
+      if (stop || !trajectory || !trajectory->due(engine->counts().collisions)) break;
     }
+    if (stop) break;  // mid-interval: a resumed run continues it
     if (engine->counts().events() == before) {
       out.shortfall = "no event is left: the spheres are at rest, or cannot reach one another "
                       "or a plate";
@@ -550,6 +583,15 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     if (engine->counts().collisions >= limit) {
       if (!counted || engine->counts().collisions < m.first_interval_end) continue;
       m.sample_interval = engine->time() - m.interval_start;
+      if (!(m.sample_interval > 0)) {
+        // Collisions at one instant measure no rate: count as many again (a stalled clock
+        // ends the run above).
+        m.sample_interval = 0;
+        m.first_interval_end =
+            engine->counts().collisions +
+            std::max<std::int64_t>(1, std::llround(scene.sample_every * double(n)));
+        continue;
+      }
     }
     m.next_sample = -1;
     const PressureReading p = engine->observer().reading(engine->time(), geometry.lengths(),
@@ -585,6 +627,13 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       }
     }
     stop = serve();
+  }
+  // A measurement without a sample has nothing to report: say why rather than print zeros.
+  if (!stop && m.measuring && m.psi8.count() == 0 && out.shortfall.empty()) {
+    const std::int64_t measured = engine->counts().collisions - m.c0;
+    out.shortfall = engine->time() == m.start_time && measured > 0
+                        ? stalled(measured, "measured collisions")
+                        : std::string("no sample was taken");
   }
   out.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
@@ -777,6 +826,13 @@ inline void check_combination(const HardScene& scene) {
     throw ParameterError("forcing", "--forcing hot-wall needs plates; allowed only with "
                                     "--geometry slab");
   }
+  if (!(scene.kicks_per_collision > 0 && scene.kicks_per_collision <= most_kicks_per_collision)) {
+    throw ParameterError("kicks-per-collision",
+                         "--kicks-per-collision " + detail::format_value(scene.kicks_per_collision) +
+                             ": allowed (0, 100]; a collision's kicks are all given before the "
+                             "next event, so more would make each collision cost as much as "
+                             "hundreds (for stronger driving, a larger --kick)");
+  }
   if (scene.kicks_per_collision != 1 && scene.forcing != "global-kick" &&
       scene.forcing != "local-kick") {
     throw ParameterError("kicks-per-collision",
@@ -883,11 +939,7 @@ inline HardScene resolve(HardScene scene) {
     scene.gravity = scene.gravity.value_or(default_gravity);
     scene.diameter = scene.diameter.value_or(default_diameter);
     scene.bin = scene.bin.value_or(0.25);
-    if (!(*scene.bin <= side)) {
-      throw ParameterError("bin", "--bin " + detail::format_value(*scene.bin) +
-                                      " is outside (0, L] with L = " + detail::format_value(side) +
-                                      " sigma");
-    }
+    check_bin_size(*scene.bin, side);
     if (scene.tc == 0) {
       throw ParameterError("tc", "--tc 0 with --forcing vibrated; allowed: (0, inf) seconds "
                                  "(it is the resting rule's hop; default 1e-5)");

@@ -86,7 +86,9 @@
 #include <granlayer/observe/temperature.hpp>
 #include <granlayer/observe/xy_bins.hpp>
 
+#include "common/bin_size.hpp"
 #include "common/cli_checks.hpp"
+#include "common/command_line.hpp"
 #include "common/interrupts.hpp"
 #include "common/json_output.hpp"
 #include "common/output_paths.hpp"
@@ -315,11 +317,7 @@ Setup setup_of(const Scene& scene) {
                                             "nothing with --gravity 0; give the plates' "
                                             "--amplitude (m) instead, or --gamma-accel 0");
   }
-  if (scene.bin > scene.l) {
-    throw ParameterError("bin", "granlayer-soft: --bin: value " + detail::format_value(scene.bin) +
-                                    " is outside (0, " + detail::format_value(scene.l) +
-                                    "] (at most the box side --l)");
-  }
+  programs::check_bin_size(scene.bin, scene.l);
   Setup setup;
   const double sigma = scene.diameter;
   setup.slab = {.lx = scene.l * sigma, .ly = scene.l * sigma, .height = scene.gap * sigma,
@@ -906,8 +904,7 @@ int main(int argc, char** argv) {
   CLI::App app{"granlayer-soft: the soft-sphere vibrated layer (SI units; --l, --gap and --bin "
                "in sphere diameters)"};
   app.add_option("--n", scene.n, "number of spheres")->capture_default_str()
-      ->transform(programs::whole_number("[1, 10000000]"))
-      ->check(within(1, 1e7));
+      ->transform(programs::whole_number<long>("[1, 1e7]", 1, 10000000));
   app.add_option("--l", scene.l, "box side L in sigma (L x L, periodic)")->capture_default_str()
       ->check(within(3, 1e4));
   app.add_option("--gap", scene.gap, "plate gap H in sigma")->capture_default_str()
@@ -1039,7 +1036,7 @@ int main(int argc, char** argv) {
                        "snapshot intervals",
        .every_default = "1 (every snapshot)"},
       {"--json", "--fields", "--positions", "--time"});
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = programs::parse_command_line(app, argc, argv); code >= 0) return code;
   // The effective scene names what the forcing uses, defaults included: the kick and its rate
   // with kicks; the plates' motion without (with kicks it would be refused if it moved).
   if (kicking(scene)) {

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "common/cli_checks.hpp"
+#include "common/command_line.hpp"
 #include "common/output_paths.hpp"
 #include "common/scene_file.hpp"
 #include "hard/hard_scene.hpp"
@@ -68,13 +69,21 @@ std::vector<std::string> parse_word_list(const std::string& flag, const std::str
   return words;
 }
 
+// A list of numbers, each in [lo, hi] (or (lo, hi]); a refusal quotes the value as given (a
+// number of a START:STOP:STEP range, with the range) and the range as the docs write it.
 std::vector<double> parse_in_range(const std::string& flag, const std::string& text, double lo,
                                    double hi, bool lo_open) {
-  std::vector<double> values = parse_number_list(flag, text);
-  for (const double value : values) {
-    if (value > hi || value < lo || (lo_open && value == lo)) {
-      throw ParameterError(flag, flag + ": value " + csv_number(value) + " is outside " +
-                                     (lo_open ? "(" : "[") + csv_number(lo) + ", " + csv_number(hi) + "]");
+  std::vector<double> values;
+  for (const std::string& part : split_fields(text)) {
+    for (const double value : parse_number_list(flag, part)) {
+      if (value > hi || value < lo || (lo_open && value == lo)) {
+        const std::string given = part.find(':') == std::string::npos
+                                      ? part
+                                      : number_text(value) + " (of the range " + part + ")";
+        throw ParameterError(flag, flag + ": value " + given + " is outside " + (lo_open ? "(" : "[") +
+                                       bound_text(lo) + ", " + bound_text(hi) + "]");
+      }
+      values.push_back(value);
     }
   }
   return values;
@@ -305,8 +314,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   auto* l_option = app.add_option("--l", side, "box side L in sigma (default 40)")->check(positive());
   app.add_option("--n", n, "number of spheres (instead of --l)")
-      ->transform(whole_number("[1, 100000000]"))
-      ->check(CLI::Range(1L, 100000000L))
+      ->transform(whole_number<long>("[1, 1e8]", 1, 100000000))
       ->excludes(l_option);
   app.add_option("--height", request.base.height, "plate gap H in sigma")->capture_default_str()
       ->check(within(1.0, 10.0));
@@ -325,11 +333,10 @@ int main(int argc, char** argv) {
   app.add_option("--tc", request.base.tc, "TC-model duration; default 0 if elastic, else 1e-5")
       ->check(non_negative());
   app.add_option("--kicks-per-collision", request.base.kicks_per_collision,
-                 "pair kicks per sphere-sphere collision, in (0, 1e9]")
-      ->capture_default_str()->check(above_zero_up_to(1e9));
+                 "pair kicks per sphere-sphere collision, in (0, 100]")
+      ->capture_default_str()->check(above_zero_up_to(programs::most_kicks_per_collision));
   app.add_option("--jobs", jobs, "points run at once (default: the number of cores; under MPI, 1 per rank)")
-      ->transform(whole_number<int>("[1, 4096]"))
-      ->check(CLI::Range(1, 4096));
+      ->transform(whole_number<int>("[1, 4096]", 1, 4096));
   app.add_option("--shard", shard_text, "K/M: run only points K, K+M, K+2M, ... (0 <= K < M)")
       ->capture_default_str();
   app.add_flag("--dry-run", dry_run, "list the points to run and stop");
@@ -342,7 +349,7 @@ int main(int argc, char** argv) {
   // --out is kept in the scene: read back, the scene resumes the same sweep file.
   std::string scene_out;
   accept_scene_file(app, scene_out, {"--dry-run"});
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = programs::parse_command_line(app, argc, argv); code >= 0) return code;
 
   try {
     check_output_paths(app, {{"out", out}, {"fit-out", fit_out}, {"write-scene", scene_out}});

@@ -291,24 +291,28 @@ class EventDrivenEngine {
   /// Runs until simulated time `t` (absolute); spheres are synchronised to `t` afterwards (an
   /// infinite `t` runs until the collision limit, or until no event is left). With
   /// `collision_limit`, stops earlier, at the event where the sphere–sphere collision count
-  /// reaches it (the time is then that event's): calling again goes on exactly as one call
-  /// would have.
-  void run_until(double t,
-                 std::int64_t collision_limit = std::numeric_limits<std::int64_t>::max()) {
-    while (true) {
-      if (counts_.collisions >= collision_limit) return;
+  /// reaches it (the time is then that event's). With `max_events`, stops after that many
+  /// events, so that a caller can look at the wall clock, a signal or a stalled clock between
+  /// pieces of a long run. Calling again after either stop goes on exactly as one call would
+  /// have. Returns false when `max_events` stopped it, true otherwise.
+  bool run_until(double t,
+                 std::int64_t collision_limit = std::numeric_limits<std::int64_t>::max(),
+                 std::int64_t max_events = std::numeric_limits<std::int64_t>::max()) {
+    for (std::int64_t done = 0; done < max_events; ++done) {
+      if (counts_.collisions >= collision_limit) return true;
       const ScheduledEvent next = queue_.next();
       if (next.particle == no_particle || real_time_of(offset_ + next.time) > t) {
         // Nothing left to happen and no end in time: the clock stays at the last event.
-        if (next.particle == no_particle && !std::isfinite(t)) return;
+        if (next.particle == no_particle && !std::isfinite(t)) return true;
         // Never beyond the next event, where the rounding of the conversions could put `t`.
         double until = internal_time_of(t) - offset_;
         if (next.particle != no_particle) until = std::min(until, next.time);
         clock_ = std::max(clock_, until);
-        return;
+        return true;
       }
       step();
     }
+    return counts_.collisions >= collision_limit;
   }
 
   /// Takes one event from the queue and carries it out; false when no event is left.

@@ -23,11 +23,24 @@ class XYBins {
     require_positive("bin_size", max_bin_size);
     require_in_range("bin_size", max_bin_size, S(0), std::min(lx, ly),
                      "(0, min(lx, ly)] (length units)");
-    nx_ = Index(std::ceil(lx / max_bin_size));
-    ny_ = Index(std::ceil(ly / max_bin_size));
-    require_in_range<Index>("bin_size", nx_ * ny_, 1, Index(1) << 26,
-                            "large enough for at most 2^26 bins");
+    // Counted in floating point first: a tiny bin would overflow the product of the counts.
+    const S nx = std::ceil(lx / max_bin_size);
+    const S ny = std::ceil(ly / max_bin_size);
+    if (!(nx * ny <= S(most_bins))) {
+      throw ParameterError("bin_size", "granlayer: parameter 'bin_size' = " +
+                                           detail::format_value(max_bin_size) + " makes " +
+                                           detail::format_value(nx) + " x " +
+                                           detail::format_value(ny) +
+                                           " bins; allowed: at most 2^26 bins, a bin size of "
+                                           "at least about sqrt(lx ly / 2^26) = " +
+                                           detail::format_value(std::sqrt(lx * ly / S(most_bins))));
+    }
+    nx_ = Index(nx);
+    ny_ = Index(ny);
   }
+
+  /// The most bins a grid has (a map of doubles of 512 MiB).
+  static constexpr Index most_bins = Index(1) << 26;
 
   [[nodiscard]] Index nx() const { return nx_; }
   [[nodiscard]] Index ny() const { return ny_; }
