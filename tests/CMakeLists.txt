@@ -77,6 +77,9 @@ set_tests_properties(package.find_package package.add_subdirectory PROPERTIES LA
 # ASE itself reads the trajectories the writers produce: Debian's python3-ase, so the system
 # interpreter (/usr/bin/python3), not whichever python3 comes first on PATH. Skipped when ASE is
 # not installed (the script exits 77).
+# Edits a checkpoint's value and sums the file again (runner.edited_checkpoints).
+add_executable(granlayer_edit_checkpoint programs/edit_checkpoint.cpp)
+target_link_libraries(granlayer_edit_checkpoint PRIVATE granlayer::granlayer granlayer_warnings)
 add_executable(granlayer_trajectory_sample programs/write_trajectory_sample.cpp)
 target_link_libraries(granlayer_trajectory_sample PRIVATE granlayer::granlayer granlayer_warnings
   granlayer_programs)

@@ -114,6 +114,12 @@ add_test(NAME runner.hard.stall_and_signal
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/stall_and_signal
     -P ${CMAKE_CURRENT_SOURCE_DIR}/stall_and_signal.cmake)
 set_tests_properties(runner.hard.stall_and_signal PROPERTIES LABELS "runner;stability")
+add_test(NAME runner.edited_checkpoints
+  COMMAND ${CMAKE_COMMAND} -DHARD=$<TARGET_FILE:granlayer-hard> -DSOFT=$<TARGET_FILE:granlayer-soft>
+    -DEDIT=$<TARGET_FILE:granlayer_edit_checkpoint>
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/edited_checkpoints
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/edited_checkpoints.cmake)
+set_tests_properties(runner.edited_checkpoints PROPERTIES LABELS runner)
 add_test(NAME runner.hard.output_targets
   COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/output_targets

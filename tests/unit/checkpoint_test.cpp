@@ -4,7 +4,9 @@
 // mismatched files are refused.
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <type_traits>
 
@@ -27,6 +29,14 @@ using granlayer::testing::scratch_file;
 using granlayer::testing::write_bytes;
 
 namespace {
+
+// The engine's archived state, as a checkpoint file holds it.
+template <class Engine>
+std::string archived_state(const Engine& engine) {
+  StateWriter writer;
+  engine.save(writer);
+  return writer.bytes();
+}
 
 struct CoolingLists : HardSpherePolicies {
   using observer = CollisionalPressure;
@@ -183,6 +193,31 @@ TEST_CASE("damaged and mismatched checkpoints are refused", "[checkpoint]") {
   SECTION("a missing file") {
     CHECK_THROWS_WITH(load_checkpoint<Engine>(scratch_file("nowhere")),
                       Catch::Contains("cannot be opened"));
+  }
+  SECTION("an edited state with its checksum summed again") {
+    // What the checksum cannot see: a position edited in the state (found by its bytes), the
+    // file summed again. The engine's own checks refuse it.
+    // Before any event the stored positions are the given ones.
+    const Engine fresh = start<CoolingLists>(slab, 300, 0.9);
+    const double z = fresh.positions()(2, 7);
+    const std::string state = archived_state(fresh);
+    const std::string pattern(reinterpret_cast<const char*>(&z), sizeof z);
+    REQUIRE(state.find(pattern) != std::string::npos);
+    auto edited = [&](double value) {  // the spheres of that lattice layer, all of them
+      std::string bytes = state;
+      for (std::size_t at = bytes.find(pattern); at != std::string::npos;
+           at = bytes.find(pattern, at + sizeof value)) {
+        std::memcpy(bytes.data() + at, &value, sizeof value);
+      }
+      write_checkpoint_file(bad, {.version = version_string(), .kind = state_kind<Engine>(),
+                                  .description = "", .state = bytes});
+    };
+    edited(std::numeric_limits<double>::quiet_NaN());
+    CHECK_THROWS_WITH(load_checkpoint<Engine>(bad), Catch::Contains("not finite"));
+    edited(slab.height + 3.0);
+    CHECK_THROWS_WITH(load_checkpoint<Engine>(bad), Catch::Contains("outside the plates"));
+    edited(z + 1e-3);  // moved, but still a valid state: restores
+    CHECK_NOTHROW(load_checkpoint<Engine>(bad));
   }
   SECTION("another library version") {
     // The layout of checkpoint_file.hpp, written here with an older version number and a

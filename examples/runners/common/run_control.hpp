@@ -4,13 +4,19 @@
 // stops between samples, writes a checkpoint (to --checkpoint, or to interrupted_checkpoint in
 // the working directory) and the results so far.
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/checkpoint_schedule.hpp"
 #include "common/interrupts.hpp"
 #include "common/progress.hpp"
 
 namespace granlayer::programs {
+
+/// (flag without dashes, value as text) of each of a scene's values.
+using StoredValues = std::vector<std::pair<std::string, std::string>>;
 
 struct RunControl {
   std::string checkpoint;           // --checkpoint: written at the end and on schedule; "" none
@@ -22,6 +28,9 @@ struct RunControl {
   std::string scene_record;         // the scene as TOML, kept in checkpoints (granlayer-soft)
   std::string trajectory;           // --trajectory: frames go to this file; "" none
   std::int64_t every = 0;           // --every: collisions (steps) between frames; 0: the default
+  // With --resume: checks the stored scene's values as the command line's would be (throws);
+  // empty: not checked (a program without flags).
+  std::function<void(const StoredValues&)> check_stored_scene;
 };
 
 /// How a run ended, beyond its numbers.

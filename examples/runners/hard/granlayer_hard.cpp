@@ -28,6 +28,7 @@
 #include "common/run_control_options.hpp"
 #include "common/scene_file.hpp"
 #include "common/shared_flags.hpp"
+#include "common/stored_scene_checks.hpp"
 #include "common/table_file.hpp"
 #include "hard/hard_scene.hpp"
 
@@ -298,6 +299,9 @@ int main(int argc, char** argv) {
                                        {"fields", fields},
                                        {"write-scene", scene_out}});
     programs::finish_run_control(control, flags, "collisions");
+    control.check_stored_scene = [&](const programs::StoredValues& values) {
+      programs::check_stored_scene(app, values, control.resume);
+    };
     if (!control.resume.empty() && scene.collisions >= 0) control.further = scene.collisions;
     if (!snapshot.empty()) programs::check_writable("snapshot", snapshot);
     if (!fields.empty()) {

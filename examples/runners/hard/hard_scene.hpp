@@ -66,6 +66,7 @@
 #include "common/run_checkpoint.hpp"
 #include "common/run_control.hpp"
 #include "common/start_checks.hpp"
+#include "common/stored_scene_checks.hpp"
 #include "common/trajectory_output.hpp"
 #include "hard/stalled_clock.hpp"
 
@@ -369,6 +370,11 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   Measurement m;
   if (resumed != nullptr) {
     read_run_checkpoint<HardScene>(*resumed, kind, control.resume, engine, m);
+    if (engine->size() != n) {
+      throw RuntimeError("checkpoint " + control.resume + " refused: its scene has n = " +
+                         std::to_string(n) + ", its state " + std::to_string(engine->size()) +
+                         " spheres");
+    }
     // --collisions on resume counts the collisions still to measure.
     if (control.further >= 0) {
       scene.collisions = long(control.further) +
@@ -987,6 +993,24 @@ inline HardResults run_scene(const HardScene& given, RunControl& control) {
     }
     StateReader reader(resumed->state);
     reader(scene);
+    // Held to a fresh scene's checks before anything is sized from it: the flags' own
+    // validators, and the side its n and density give (the engine checks its own state).
+    if (control.check_stored_scene) {
+      StoredValues values;
+      for (const auto& entry : scene_detail::scene_entries(scene)) {
+        values.emplace_back(entry.key, entry.value);
+      }
+      control.check_stored_scene(values);
+    }
+    const bool slab = scene.geometry == "slab";
+    const double side =
+        !scene.n ? 0.0
+        : slab   ? square_slab_for_density<double>(*scene.n, scene.density, scene.height).lx
+                 : cubic_box_for_density<double>(*scene.n, scene.density).lx;
+    if (!(scene.side && side == *scene.side)) {
+      throw RuntimeError("checkpoint " + control.resume + " refused: its box side is not the one "
+                         "its n and density give");
+    }
   } else {
     scene = resolve(given);
   }

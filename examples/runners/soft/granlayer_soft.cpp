@@ -98,6 +98,7 @@
 #include "common/trajectory_output.hpp"
 #include "common/scene_file.hpp"
 #include "common/shared_flags.hpp"
+#include "common/stored_scene_checks.hpp"
 #include "common/start_checks.hpp"
 #include "common/table_file.hpp"
 
@@ -188,6 +189,51 @@ struct Scene {
     }
   }
 };
+
+// The scene's values as their flags take them, for the checks of a resumed run's stored scene.
+programs::StoredValues stored_values(const Scene& s) {
+  using programs::number_text;
+  programs::StoredValues values = {
+      {"n", std::to_string(s.n)},
+      {"l", number_text(s.l)},
+      {"gap", number_text(s.gap)},
+      {"diameter", number_text(s.diameter)},
+      {"frequency", number_text(s.frequency)},
+      {"gamma-accel", number_text(s.gamma_accel)},
+      {"gravity", number_text(s.gravity)},
+      {"forcing", s.forcing},
+      {"gamma-s", number_text(s.gamma_s)},
+      {"steps-per-contact", number_text(s.steps_per_contact)},
+      {"skin", number_text(s.skin)},
+      {"overlap-limit", number_text(s.overlap_limit)},
+      {"time", number_text(s.time)},
+      {"settle", number_text(s.settle)},
+      {"sample-every", number_text(s.sample_every)},
+      {"seed", std::to_string(s.seed)},
+      {"threads", std::to_string(s.threads)},
+      {"thread-shares", s.thread_shares},
+      {"material-density", number_text(s.material_density)},
+      {"bin", number_text(s.bin)}};
+  const std::pair<const char*, const std::optional<double>*> optional[] = {
+      {"amplitude", &s.amplitude},
+      {"kick", &s.kick},
+      {"kick-rate", &s.kick_rate},
+      {"young", &s.young},
+      {"gamma-n", &s.gamma_n},
+      {"wall-young", &s.wall_young},
+      {"wall-gamma-n", &s.wall_gamma_n},
+      {"wall-gamma-s", &s.wall_gamma_s},
+      {"restitution", &s.restitution},
+      {"contact-time", &s.contact_time},
+      {"mu", &s.mu},
+      {"mu-wall", &s.mu_wall},
+      {"tangential-stiffness", &s.tangential_stiffness},
+      {"wall-tangential-stiffness", &s.wall_tangential_stiffness}};
+  for (const auto& [flag, value] : optional) {
+    if (value->has_value()) values.emplace_back(flag, number_text(**value));
+  }
+  return values;
+}
 
 // granlayer-soft's checkpoints: this, then the engine's type.
 const std::string soft_checkpoint_kind = "granlayer-soft/";
@@ -495,6 +541,11 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
   Results out;
   if (resumed != nullptr) {
     programs::read_run_checkpoint<Scene>(*resumed, kind, control.resume, engine, a);
+    if (engine->particles().size() != n) {
+      throw RuntimeError("checkpoint " + control.resume + " refused: its scene has n = " +
+                         std::to_string(n) + ", its state " +
+                         std::to_string(engine->particles().size()) + " spheres");
+    }
   } else {
     Random random(scene.seed);
     RoughSphereStore<> store(n);
@@ -1062,6 +1113,9 @@ int main(int argc, char** argv) {
       }
       Scene stored;
       StateReader(resumed->state)(stored);
+      // Held to the checks of a scene given here before anything is sized from it; setup_of
+      // below checks the combinations, the engine its own state.
+      programs::check_stored_scene(app, stored_values(stored), control.resume);
       if (scene.fields.has_value() != stored.fields.has_value()) {
         throw ParameterError("fields", stored.fields ? "--fields: the stored run keeps an energy "
                                                        "map; give --fields FILE for it"

@@ -278,6 +278,16 @@ class TimeSteppedEngine {
       throw RuntimeError("granlayer: the restored soft-sphere state's arrays do not agree with "
                          "each other");
     }
+    // A file summed again after editing passes the checksum: hold the state to what a fresh
+    // start must satisfy.
+    if (!particles_.positions().allFinite() || !particles_.velocities().allFinite()) {
+      throw RuntimeError("granlayer: a restored sphere's position or velocity is not finite");
+    }
+    try {
+      detail::check_inside_plates(particles_.positions(), plate_offset(), slab_.height);
+    } catch (const ParameterError& outside) {
+      throw RuntimeError(std::string("granlayer: the restored state: ") + outside.what());
+    }
   }
 
  public:

@@ -2,7 +2,8 @@
 /// \file
 /// The event-driven engine's checks of its own state (as DynamO's checkSystem): no overlap, every
 /// sphere between the plates and in its neighbour region, no event in the past, and a restored
-/// state whose arrays agree. Written for the engine, which befriends it.
+/// state whose arrays agree and which holds to all of these. Written for the engine, which
+/// befriends it.
 
 #include <algorithm>
 #include <cmath>
@@ -131,6 +132,13 @@ struct EventDrivenChecks {
     }
     e.geometry_.validate();
     e.collision_.validate();
+    // A file summed again after editing passes the checksum: hold the state to what a fresh
+    // start must satisfy (finite, inside the box, no overlap), and to the engine's bookkeeping.
+    if (!std::isfinite(e.clock_) || !std::isfinite(e.offset_)) fail("the restored clock is not finite");
+    if (!e.positions().allFinite() || !e.velocities().allFinite()) {
+      fail("a restored sphere's position or velocity is not finite");
+    }
+    check_invariants(e, 1e-9 * e.geometry_.diameter);
   }
 
   [[noreturn]] static void fail(const std::string& what) {
