@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <exception>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <string>
@@ -16,17 +16,15 @@
 
 namespace granlayer::programs {
 
-// `text` read whole as a number (std::stod, which also takes nan and inf), or nothing if it is
-// not one or has text after it.
+// `text` read whole as a number (std::strtod, which also takes nan and inf), or nothing if it is
+// not one or has text after it. A value beyond the doubles reads as ±inf, one below the smallest
+// as 0 or a denormal (std::stod would throw for both, and for every denormal: 1e-310 would be
+// "not a number").
 inline std::optional<double> whole_text_number(const std::string& text) {
-  double value = 0;
-  std::size_t used = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) return std::nullopt;
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double value = std::strtod(begin, &end);
+  if (end == begin || end != begin + text.size()) return std::nullopt;
   return value;
 }
 
@@ -48,7 +46,8 @@ inline std::string number_text(double value) {
 
 // A bound of a range as the docs write it: powers of ten from 1e3 up and from 1e-3 down as 1eK
 // (1e9, not 1000000000), other values in the shorter of number_text's form and ten digits (9e15,
-// 4096, 0.25, 0.6666666667).
+// 4096, 0.25, 0.6666666667), unless ten digits round up past the largest double (they would
+// read back as inf).
 inline std::string bound_text(double value) {
   if (value > 0) {
     const int exponent = int(std::lround(std::log10(value)));
@@ -56,7 +55,10 @@ inline std::string bound_text(double value) {
     if (std::abs(exponent) >= 3 && std::abs(exponent) < 300 && value == std::stod(power)) return power;
   }
   std::string exact = number_text(value), rounded = detail::format_value(value);
-  return exact.size() <= rounded.size() ? exact : rounded;
+  if (exact.size() <= rounded.size() || !std::isfinite(std::strtod(rounded.c_str(), nullptr))) {
+    return exact;
+  }
+  return rounded;
 }
 
 // A finite value in an interval, with a message that names it (CLI11's Range prints its bounds
@@ -97,8 +99,9 @@ std::string integer_range_text() {
 
 // `text`, a whole number of type T always read in decimal, into `value`: "" when it is one, else
 // the refusal, naming the text and `range`. A leading zero is ignored (010 is ten, where the
-// parser would read octal), 0x and 0b prefixes are refused, 2e9 is a count; a fraction, or a
-// value beyond what T holds (which the parser would clamp), is refused.
+// parser would read octal), 0x and 0b prefixes are refused (0x1e too, which std::strtod would
+// read as 30), 2e9 is a count; white space, a fraction, two signs, or a value beyond what T
+// holds (which the parser would clamp), is refused. -0 is 0.
 template <class T>
 std::string read_whole_number(const std::string& text, const std::string& range, T& value) {
   // nan and inf are numbers, just not finite ones.
@@ -106,8 +109,14 @@ std::string read_whole_number(const std::string& text, const std::string& range,
     return "value " + text + " is outside " + range;
   }
   if (text.find_first_of("eE.") != std::string::npos) {
+    // Decimal only: no spaces (std::strtod skips them in front), no hex digits or floats.
+    const bool decimal = text.find_first_not_of("0123456789+-.eE") == std::string::npos;
     const std::optional<double> number = whole_text_number(text);
-    if (!number || !(*number == std::floor(*number))) {
+    // 1e-400 reads as 0, but is no whole number.
+    const std::string mantissa = text.substr(0, text.find_first_of("eE"));
+    const bool underflow =
+        number && *number == 0 && mantissa.find_first_of("123456789") != std::string::npos;
+    if (!decimal || !number || underflow || !(*number == std::floor(*number))) {
       return "'" + text + "' is not a whole number in " + range;
     }
     // 2^digits is exact in double; the lowest value of a signed T is too.
@@ -120,11 +129,16 @@ std::string read_whole_number(const std::string& text, const std::string& range,
   }
   const char* begin = text.data();
   const char* end = begin + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  // A negative number for an unsigned T is a value out of range, not a malformed one.
+  // A '+' before a digit only: +-5 is no number.
+  if (end - begin > 1 && *begin == '+' && begin[1] >= '0' && begin[1] <= '9') ++begin;
+  // A negative number for an unsigned T is a value out of range, not a malformed one; -0 is 0.
   if constexpr (std::is_unsigned_v<T>) {
     if (begin != end && *begin == '-' && end - begin > 1 &&
         std::all_of(begin + 1, end, [](char c) { return c >= '0' && c <= '9'; })) {
+      if (std::all_of(begin + 1, end, [](char c) { return c == '0'; })) {
+        value = 0;
+        return {};
+      }
       return "value " + text + " is outside " + range;
     }
   }

@@ -5,13 +5,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
 namespace granlayer::programs {
 
 /// `message` with every run of more than `longest` characters without a space cut to its first
-/// `kept`, followed by how many characters the run had.
+/// `kept` (all of it when `kept` is more), followed by how many characters the run had.
 inline std::string with_long_words_cut(const std::string& message, std::size_t longest = 200,
                                        std::size_t kept = 60) {
   std::string out;
@@ -20,7 +21,7 @@ inline std::string with_long_words_cut(const std::string& message, std::size_t l
     const std::size_t space = message.find_first_of(" \n", start);
     const std::size_t end = space == std::string::npos ? message.size() : space;
     if (end - start > longest) {
-      out.append(message, start, kept);
+      out.append(message, start, std::min(kept, end - start));
       out += "... (" + std::to_string(end - start) + " characters)";
     } else {
       out.append(message, start, end - start);
