@@ -29,8 +29,20 @@ granlayer_test_executable(granlayer_physics_tests physics ${physics_sources})
 # Hard cases (collapse, jamming, grazing and simultaneous contacts, long runs, stiff springs,
 # randomised scenes): `ctest -L stability`. Part of the default suite.
 file(GLOB stability_sources CONFIGURE_DEPENDS stability/*.cpp)
+# The runners' command-line helpers (examples/runners/common, included as "common/...") are
+# fuzzed here too. They need only CLI11 (Debian libcli11-dev, header only), found here because
+# the sanitize preset builds no runners; without CLI11 their test is left out.
+find_package(CLI11 2.1 QUIET)
+if(NOT CLI11_FOUND)
+  list(FILTER stability_sources EXCLUDE REGEX "/runner_input_fuzz_test\\.cpp$")
+endif()
 if(stability_sources)
   granlayer_test_executable(granlayer_stability_tests stability ${stability_sources})
+  if(CLI11_FOUND)
+    target_link_libraries(granlayer_stability_tests PRIVATE CLI11::CLI11)
+    target_include_directories(granlayer_stability_tests PRIVATE
+      "${PROJECT_SOURCE_DIR}/examples/runners")
+  endif()
 endif()
 
 # What must not compile, with the reason the library gives: the compiler's message is checked.
