@@ -14,7 +14,8 @@
 // durations (0 included), cell crossings or shell lists with random skins, the calendar queue
 // or the indexed heap, random clock-rebase intervals, and each forcing with each dissipation
 // as the runners compose them (examples/runners/hard/hard_scene.hpp). They run by single
-// events, by run_until and by run_collisions; after each part check_invariants() (inside the
+// events, by run_until (in pieces of an event budget) and by run_collisions; after each part
+// a save and restore (the restored state's checks must pass) and check_invariants() (inside the
 // plates, in the right cell or shell, no event in the past, no overlap), finite state and time
 // non-decreasing; at the end the scene's conservation laws.
 //
@@ -41,6 +42,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "granlayer/checkpoint/state_archive.hpp"
 #include "granlayer/collision/restitution.hpp"
 #include "granlayer/collision/spring_dashpot.hpp"
 #include "granlayer/core/error.hpp"
@@ -306,6 +308,12 @@ HardState state_of(const Engine& engine) {
   return s;
 }
 
+// A state saved mid-run restores: the checks of a restored state refuse no state a run reaches.
+void require_restorable(const std::string& refusal) {
+  INFO(refusal);
+  REQUIRE(refusal.empty());
+}
+
 void require_sound(const HardState& s, double& last_time) {
   REQUIRE(s.time >= last_time);
   last_time = s.time;
@@ -377,15 +385,18 @@ void run_hard(const G& geometry, const HardDraw& d, const Matrix3X<double>& r,
   require_sound(state_of(engine), last_time);
 
   // Eight parts: single events; run_until over the time the events so far took (not where
-  // collapse without TC could crowd endless events into it); run_collisions (not where a few
-  // spheres might never meet again).
+  // collapse without TC could crowd endless events into it), in pieces of a budget of events
+  // as the runners take it; run_collisions (not where a few spheres might never meet again).
+  // After each, the state saved then restored must pass the checks of a restored state.
   const std::int64_t part = std::max<std::int64_t>(1, d.events / 8);
   const bool timed = d.tc > 0 || (d.e == 1 && d.e_wall == 1);
   for (int k = 0; k < 8; ++k) {
     const std::int64_t events_before = engine.counts().events();
     if (k % 3 == 1 && timed && engine.time() > 0) {
       const double rate = double(events_before) / engine.time();
-      engine.run_until(engine.time() + double(part) / rate);
+      const double until = engine.time() + double(part) / rate;
+      while (!engine.run_until(until, std::numeric_limits<std::int64_t>::max(), 1 + part / 5)) {
+      }
     } else if (k % 3 == 2 && d.n >= 16 && engine.counts().collisions > 0) {
       engine.run_collisions(std::max<std::int64_t>(1, part / 4));
     } else {
@@ -393,6 +404,16 @@ void run_hard(const G& geometry, const HardDraw& d, const Matrix3X<double>& r,
       }
     }
     require_sound(state_of(engine), last_time);
+    std::string refusal;
+    try {
+      StateWriter writer;
+      engine.save(writer);
+      StateReader reader(writer.bytes());
+      (void)EventDrivenEngine<G, Policies>::restore(reader);
+    } catch (const std::exception& error) {
+      refusal = error.what();
+    }
+    require_restorable(refusal);
   }
 
   end.e1 = engine.kinetic_energy();
