@@ -35,7 +35,9 @@ if(KIND STREQUAL "hard")
   set(outputs_res ${outputs_int})
 else()
   separate_arguments(scene_flags UNIX_COMMAND "${SCENE_FLAGS}")
-  set(scene --n 1000 --l 32 --time 4 --settle 0.1 ${scene_flags})
+  # Snapshots half a second apart (35 000 steps, several pieces): the interrupt lands inside
+  # an interval, which the resumed run finishes.
+  set(scene --n 1000 --l 32 --time 4 --settle 0.1 --sample-every 0.5 ${scene_flags})
   set(outputs_ref --fields "${w}/reference.csv" --trajectory "${w}/reference.xyz")
   set(outputs_int --fields "${w}/interrupted.csv" --trajectory "${w}/interrupted.xyz")
   set(outputs_res --fields "${w}/resumed.csv" --trajectory "${w}/interrupted.xyz")

@@ -1,7 +1,8 @@
 #pragma once
 // SIGINT and SIGTERM during a run: the handler only records the signal; the run loop looks at
-// it between samples, writes a checkpoint and the results so far, and exits with 128 + the
-// signal's number, as a shell reports a process killed by it.
+// it between pieces of its run (a fraction of a second apart), writes a checkpoint and the
+// results so far, and exits with 128 + the signal's number, as a shell reports a process killed
+// by it.
 #include <csignal>
 
 namespace granlayer::programs {

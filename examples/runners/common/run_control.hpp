@@ -1,7 +1,7 @@
 #pragma once
 // What drives a runner's run besides its scene: where checkpoints go and when, the checkpoint
 // it continues from, the progress line. Interrupts (SIGINT, SIGTERM) are always served: the run
-// stops between samples, writes a checkpoint (to --checkpoint, or to interrupted_checkpoint in
+// stops between pieces of its run, writes a checkpoint (to --checkpoint, or to interrupted_checkpoint in
 // the working directory) and the results so far.
 #include <cstdint>
 #include <functional>

@@ -626,11 +626,30 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
   };
   control.schedule.start(engine->steps());
 
+  // Steps go in pieces that end at whole multiples of `piece` steps (about 4·10⁶ particle-steps,
+  // tens of milliseconds), at the same steps in every run: between pieces a signal is seen
+  // within a fraction of a second however long a snapshot interval is, and a run stopped by
+  // one and resumed splits its steps as the run that was not (a split changes the rounding of
+  // the leapfrog's joined half kicks).
+  const Index piece = std::max<Index>(1, (Index(1) << 22) / std::max<Index>(1, n));
+  // Runs to step `until` (engine->steps()); false when a signal came first.
+  auto run_to = [&](Index until) {
+    while (engine->steps() < until) {
+      if (programs::interrupt_signal() != 0) return false;
+      engine->run(std::min(until, (engine->steps() / piece + 1) * piece) - engine->steps());
+    }
+    return true;
+  };
+
   bool stop = false;
   if (resumed == nullptr) frame_if_due();
   while (!a.averaging && !stop) {
-    if (const Index left = settle_target - engine->steps(); left > 0) {
-      engine->run(std::min(left, chunk));
+    if (engine->steps() < settle_target) {
+      // Chunks end at whole multiples of `chunk`, resumed or not.
+      if (!run_to(std::min(settle_target, (engine->steps() / chunk + 1) * chunk))) {
+        stop = serve();  // the signal: a checkpoint mid-chunk
+        break;
+      }
       frame_if_due();
       stop = serve();
       continue;
@@ -651,8 +670,13 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
     const Index next =
         a.base_done + (a.total - a.base_done) * (a.k + 1 - a.base_k) / (a.snapshots - a.base_k);
     const auto chunk_start = std::chrono::steady_clock::now();
-    engine->run(next - a.done);
+    // From where the engine is: a run stopped inside an interval goes on from there.
+    const bool whole = run_to(a.settle_steps + next);
     stepping += seconds_since(chunk_start);
+    if (!whole) {
+      stop = serve();  // the signal: a checkpoint inside the interval, whose snapshot is owed
+      break;
+    }
     a.done = next;
     ++a.k;
     const auto& particles = engine->particles();
