@@ -479,8 +479,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   // for a stalled clock, however long a sample interval or a chunk is.
   constexpr std::int64_t events_per_piece = std::int64_t(1) << 16;
   StalledClock clock_watch(n);
-  // Runs to simulated time `t` or the collision count `limit`, whichever comes first (or until no
-  // event is left). True: the run must stop (a signal, or the clock stalled: out.shortfall).
+  // Why a run whose clock stood still over `count` of `what` stops.
   auto stalled = [&](std::int64_t count, const char* what) {
     char why[400];
     std::snprintf(why, sizeof why,
@@ -490,6 +489,8 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
                   engine->time(), static_cast<long long>(count), what, scene.tc);
     return std::string(why);
   };
+  // Runs to simulated time `t` or the collision count `limit`, whichever comes first (or until no
+  // event is left). True: the run must stop (a signal, or the clock stalled: out.shortfall).
   auto advance = [&](double t, std::int64_t limit) {
     while (true) {
       const bool reached = engine->run_until(t, limit, events_per_piece);
