@@ -60,6 +60,7 @@
 #include "granlayer/init/velocities.hpp"
 #include "granlayer/observe/energy_input.hpp"
 #include "granlayer/observe/xy_bins.hpp"
+#include "support/fuzz_environment.hpp"
 
 using namespace granlayer;
 
@@ -68,16 +69,8 @@ namespace {
 constexpr double epsilon = std::numeric_limits<double>::epsilon();
 constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 
-std::uint64_t environment_count(const char* name, std::uint64_t fallback) {
-  const char* text = std::getenv(name);
-  if (text == nullptr || *text == '\0') return fallback;
-  char* end = nullptr;
-  const unsigned long long value = std::strtoull(text, &end, 10);
-  if (*end != '\0') FAIL(name << " = '" << text << "' is not a non-negative integer");
-  return value;
-}
-Index scene_count() { return Index(environment_count("GRANLAYER_FUZZ_SCENES", 100)); }
-std::uint64_t fuzz_seed() { return environment_count("GRANLAYER_FUZZ_SEED", 1); }
+Index scene_count() { return Index(granlayer::testing::fuzz_scenes()); }
+using granlayer::testing::fuzz_seed;
 
 // Independent streams of one seed: the scene's parameters, its start, its refusal.
 enum Stream : std::uint64_t {

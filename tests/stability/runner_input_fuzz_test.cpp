@@ -60,6 +60,7 @@
 #include "common/cli_checks.hpp"
 #include "common/command_line.hpp"
 #include "granlayer/core/random.hpp"
+#include "support/fuzz_environment.hpp"
 
 using granlayer::Random;
 namespace programs = granlayer::programs;
@@ -68,18 +69,10 @@ namespace {
 
 __extension__ using i128 = __int128;
 
-std::uint64_t environment_count(const char* name, std::uint64_t fallback) {
-  const char* text = std::getenv(name);
-  if (text == nullptr || *text == '\0') return fallback;
-  char* end = nullptr;
-  const unsigned long long value = std::strtoull(text, &end, 10);
-  if (*end != '\0') FAIL(name << " = '" << text << "' is not a non-negative integer");
-  return value;
-}
 std::uint64_t case_count(std::uint64_t per_scene) {
-  return per_scene * environment_count("GRANLAYER_FUZZ_SCENES", 100);
+  return per_scene * granlayer::testing::fuzz_scenes();
 }
-std::uint64_t fuzz_seed() { return environment_count("GRANLAYER_FUZZ_SEED", 1); }
+using granlayer::testing::fuzz_seed;
 
 // Independent streams of one seed, one per property (and per integer type).
 enum Stream : std::uint64_t {
