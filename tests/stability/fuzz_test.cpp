@@ -80,11 +80,8 @@ enum Stream : std::uint64_t {
   soft_start = 3,
   refusal = 4
 };
-Random stream(std::uint64_t seed, Index scene, Stream kind) {
-  return Random(seed, (std::uint64_t(kind) << 32) + std::uint64_t(scene));
-}
-
-bool chance(Random& random, double p) { return random.uniform() < p; }
+using granlayer::testing::chance;
+using granlayer::testing::fuzz_stream;
 double log_uniform(Random& random, double lo, double hi) {
   return lo * std::pow(hi / lo, random.uniform());
 }
@@ -223,7 +220,7 @@ double minimum_side(const HardDraw& d) {
 }
 
 HardDraw draw_hard(std::uint64_t seed, Index scene) {
-  Random random = stream(seed, scene, hard_stream);
+  Random random = fuzz_stream(seed, scene, hard_stream);
   HardDraw d;
   d.seed = seed;
   d.scene = scene;
@@ -438,7 +435,7 @@ void run_hard_composition(HardDraw& d) {
   } else {
     geometry = {.lx = d.side, .ly = d.side, .lz = d.side};
   }
-  Random random = stream(d.seed, d.scene, hard_start);
+  Random random = fuzz_stream(d.seed, d.scene, hard_start);
   Matrix3X<double> r = place(geometry, d.n, random);
   d.side = geometry.lx;
   d.density = density_of(geometry, d.n);
@@ -566,7 +563,7 @@ std::ostream& operator<<(std::ostream& out, const SoftDraw& d) {
 double minimum_side(const SoftDraw& d) { return 2 * (1 + d.skin); }
 
 SoftDraw draw_soft(std::uint64_t seed, Index scene) {
-  Random random = stream(seed, scene, soft_stream);
+  Random random = fuzz_stream(seed, scene, soft_stream);
   SoftDraw d;
   d.seed = seed;
   d.scene = scene;
@@ -778,7 +775,7 @@ void run_soft(const SoftDraw& d, const Slab<>& slab, const typename Policies::st
 
 template <class Store>
 Store soft_store(Slab<>& slab, SoftDraw& d) {
-  Random random = stream(d.seed, d.scene, soft_start);
+  Random random = fuzz_stream(d.seed, d.scene, soft_start);
   Store store(d.n);
   store.positions() = place(slab, d.n, random);
   d.side = slab.lx;
@@ -849,7 +846,7 @@ double below_zero(Random& random) { return -log_uniform(random, 1e-12, 10); }
 void refuse_hard(std::uint64_t seed, Index scene) {
   HardDraw d = draw_hard(seed, scene);
   d.build_only = true;
-  Random random = stream(seed, scene, refusal);
+  Random random = fuzz_stream(seed, scene, refusal);
   const HardComposition& c = d.c();
   const bool kicked = c.forcing == global_kick || c.forcing == local_kick;
   const auto refused = [&](const std::string& parameter) {
@@ -922,7 +919,7 @@ void refuse_hard(std::uint64_t seed, Index scene) {
 void refuse_soft(std::uint64_t seed, Index scene) {
   SoftDraw d = draw_soft(seed, scene);
   d.build_only = true;
-  Random random = stream(seed, scene, refusal);
+  Random random = fuzz_stream(seed, scene, refusal);
   const SoftComposition& c = d.c();
   const auto refused = [&](const std::string& parameter) {
     require_refused(d, parameter, [&] { run_soft_draw(d); });

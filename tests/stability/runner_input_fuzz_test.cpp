@@ -86,11 +86,8 @@ enum Stream : std::uint64_t {
   within_stream = 7,
   command_line_stream = 8
 };
-Random stream(std::uint64_t seed, std::uint64_t k, Stream kind) {
-  return Random(seed, (std::uint64_t(kind) << 32) + k);
-}
-
-bool chance(Random& random, double p) { return random.uniform() < p; }
+using granlayer::testing::chance;
+using granlayer::testing::fuzz_stream;
 std::size_t below(Random& random, std::size_t n) { return std::size_t(random.below(n)); }
 template <class C>
 const auto& pick(Random& random, const C& options) {
@@ -527,7 +524,7 @@ void fuzz_whole_number(Stream kind) {
   const std::uint64_t seed = fuzz_seed(), cases = case_count(4);
   std::uint64_t accepted = 0;
   for (std::uint64_t k = 0; k < cases; ++k) {
-    Random random = stream(seed, k, kind);
+    Random random = fuzz_stream(seed, k, kind);
     const WholeSetup<T> setup = draw_whole_setup<T>(random);
     const std::string text = draw_whole_text<T>(random, setup.lo, setup.hi);
     const std::optional<i128> integer = reference_integer(text);
@@ -794,7 +791,7 @@ Argument option_argument(Random& random, const std::string& name, const std::str
 
 // Whether the command line was good (as drawn).
 bool check_command_line(std::uint64_t seed, std::uint64_t k) {
-  Random random = stream(seed, k, command_line_stream);
+  Random random = fuzz_stream(seed, k, command_line_stream);
   const Interval interval = draw_interval(random);
   std::vector<Argument> arguments;
   if (chance(random, 0.6)) {
@@ -888,7 +885,7 @@ bool check_command_line(std::uint64_t seed, std::uint64_t k) {
 TEST_CASE("number_text reads back exactly, with a plain exponent", "[stability][fuzz]") {
   const std::uint64_t seed = fuzz_seed(), cases = case_count(4);
   for (std::uint64_t k = 0; k < cases; ++k) {
-    Random random = stream(seed, k, number_stream);
+    Random random = fuzz_stream(seed, k, number_stream);
     const double value = draw_double(random);
     const std::string text = programs::number_text(value);
     CAPTURE(seed, k, printed("%a", value), printed("%.17g", value), text);
@@ -904,7 +901,7 @@ TEST_CASE("bound_text reads back within 1e-9 and writes powers of ten as 1eK",
           "[stability][fuzz]") {
   const std::uint64_t seed = fuzz_seed(), cases = case_count(4);
   for (std::uint64_t k = 0; k < cases; ++k) {
-    Random random = stream(seed, k, bound_stream);
+    Random random = fuzz_stream(seed, k, bound_stream);
     const double value = draw_double(random);
     const std::string text = programs::bound_text(value);
     CAPTURE(seed, k, printed("%a", value), printed("%.17g", value), text);
@@ -938,7 +935,7 @@ TEST_CASE("whole_number<int> accepts exactly the integers in its range", "[stabi
 TEST_CASE("with_long_words_cut cuts exactly the words longer than its limit", "[stability][fuzz]") {
   const std::uint64_t seed = fuzz_seed(), cases = case_count(4);
   for (std::uint64_t k = 0; k < cases; ++k) {
-    Random random = stream(seed, k, cut_stream);
+    Random random = fuzz_stream(seed, k, cut_stream);
     const bool defaults = chance(random, 0.3);
     const std::size_t longest = defaults ? 200 : below(random, 301);
     // Mostly kept <= longest, as the runners cut; at times more (the word is then kept whole).
@@ -964,7 +961,7 @@ TEST_CASE("within accepts exactly the texts strtod reads whole as a finite value
   const std::uint64_t seed = fuzz_seed(), cases = case_count(4);
   std::uint64_t accepted = 0;
   for (std::uint64_t k = 0; k < cases; ++k) {
-    Random random = stream(seed, k, within_stream);
+    Random random = fuzz_stream(seed, k, within_stream);
     const Interval interval = draw_interval(random);
     const std::string text = draw_number_text(random, interval);
     const bool expected = reference_within(text, interval);
