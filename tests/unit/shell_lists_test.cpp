@@ -107,3 +107,18 @@ TEST_CASE("a shell list with more partners than it can hold fails loudly", "[she
   }
   REQUIRE_THROWS_WITH(lists.finish_insertion(), Catch::Contains("neighbour list overflowed"));
 }
+
+TEST_CASE("shell lists refuse more spheres than an entry can name", "[shell_lists]") {
+  // An entry keeps its partner's index in 27 bits: one sphere more would wrap to sphere 0.
+  // The check comes before any allocation, so the refusal costs nothing.
+  const Slab<> slab{.lx = 12, .ly = 12, .height = 1.75};
+  ShellLists lists;
+  try {
+    lists.setup(slab, ShellLists::most_spheres + 1);
+    FAIL("setup accepted " << ShellLists::most_spheres + 1 << " spheres");
+  } catch (const ParameterError& error) {
+    CHECK(error.parameter() == "n");
+    CHECK_THAT(error.what(), Catch::Contains("[0, 2^27]"));
+  }
+  CHECK_NOTHROW(lists.setup(slab, 64));
+}

@@ -15,9 +15,9 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -45,12 +45,15 @@ class ShellLists {
  public:
   using options_type = ShellListOptions;
   static constexpr const char* name = "list";
+  /// The most spheres the lists can hold: an entry keeps a sphere's index in 27 bits.
+  static constexpr Index most_spheres = Index(1) << 27;
 
-  /// Lists for `geometry` and `n` spheres. Throws ParameterError for a skin outside (0, 1] or a
-  /// periodic side shorter than three list ranges.
+  /// Lists for `geometry` and `n` spheres. Throws ParameterError for a skin outside (0, 1], more
+  /// than most_spheres spheres or a periodic side shorter than three list ranges.
   template <Geometry G>
   void setup(const G& geometry, Index n, ShellListOptions options = {}) {
     require_in_range("skin", options.skin, 1e-6, 1.0, "(0, 1] diameters");
+    require_in_range<Index>("n", n, 0, most_spheres, "[0, 2^27] spheres with neighbour lists");
     planar_ = !G::periodic[2];
     periodic_ = G::periodic;
     lengths_ = geometry.lengths();
@@ -111,18 +114,18 @@ class ShellLists {
   /// Calls `f(j, shift)` for every sphere in i's list; r_j + shift is the image of j near i.
   template <class F>
   void for_each_candidate(Index i, F&& f) const {
-    const std::uint64_t* block = block_of(i);
+    const Word* block = block_of(i);
     const auto count = static_cast<int>(block[length_word]);
-    const std::uint64_t* list = block + head_words;
+    const Word* list = block + head_words;
     for (int k = 0; k < count; ++k) f(partner_of(list[k]), shifts_[shift_of(list[k])]);
   }
 
   /// Asks for sphere `i`'s list and centre ahead of a prediction (a cache hint only).
   void prefetch(Index i) const {
     // The head and the first twelve entries: past the mean list length at ρ = 0.75.
-    const std::uint64_t* block = block_of(i);
+    const Word* block = block_of(i);
     detail::prefetch(block);
-    detail::prefetch(block + 8);
+    detail::prefetch(block + 16);
   }
 
   /// Time from now until sphere `i` (at `r`, moving at `v`) is the skin away from its centre.
@@ -154,8 +157,8 @@ class ShellLists {
   template <class PositionOf>
   Vec3<double> exit(Index i, int, const Vec3<double>& r, PositionOf&&) {
     // Drop i from its old partners' lists.
-    std::uint64_t* block = block_of(i);
-    const std::uint64_t* list = block + head_words;
+    Word* block = block_of(i);
+    const Word* list = block + head_words;
     for (int k = 0; k < int(block[length_word]); ++k) remove_entry(partner_of(list[k]), std::int32_t(i));
     block[length_word] = 0;
     Vec3<double> folded = r;
@@ -185,30 +188,36 @@ class ShellLists {
   }
 
  private:
-  // Each sphere owns one block of 64-bit words: a head (its centre and list length), then its
+  // Each sphere owns one block of 32-bit words: a head (its centre and list length), then its
   // list, so that a prediction finds all it needs of its own in one or two cache lines. An
-  // entry is one word: the partner in the low half, in the high half the code of its periodic
+  // entry is one word: the partner in the low 27 bits, in the high 5 the code of its periodic
   // shift, one of the 27 combinations of −1, 0, +1 periods per axis (an index into shifts_).
-  static constexpr int head_words = 4;   // centre x, y, z (as bits), length
-  static constexpr int length_word = 3;
-  static std::uint64_t entry(std::int32_t partner, std::uint8_t shift) {
-    return std::uint64_t(std::uint32_t(partner)) | std::uint64_t(shift) << 32;
+  // Half the width of a partner and shift in two words: at large N the lists are the largest
+  // array an event reads, and the denser they are, the more of them the caches hold
+  // (docs/notes/performance-log.md, "Event-driven engine at scale").
+  using Word = std::uint32_t;
+  static constexpr int head_words = 8;   // centre x, y, z (two words each), length, unused
+  static constexpr int length_word = 6;
+  static constexpr int partner_bits = 27;
+  static constexpr Word partner_mask = (Word(1) << partner_bits) - 1;
+  static Word entry(std::int32_t partner, std::uint8_t shift) {
+    return Word(partner) | Word(shift) << partner_bits;
   }
-  static std::int32_t partner_of(std::uint64_t word) { return std::int32_t(std::uint32_t(word)); }
-  static std::uint8_t shift_of(std::uint64_t word) { return std::uint8_t(word >> 32); }
+  static std::int32_t partner_of(Word word) { return std::int32_t(word & partner_mask); }
+  static std::uint8_t shift_of(Word word) { return std::uint8_t(word >> partner_bits); }
 
-  [[nodiscard]] std::uint64_t* block_of(Index i) { return words_.data() + std::size_t(i) * stride_; }
-  [[nodiscard]] const std::uint64_t* block_of(Index i) const {
+  [[nodiscard]] Word* block_of(Index i) { return words_.data() + std::size_t(i) * stride_; }
+  [[nodiscard]] const Word* block_of(Index i) const {
     return words_.data() + std::size_t(i) * stride_;
   }
   [[nodiscard]] Vec3<double> centre_of(Index i) const {
-    const std::uint64_t* block = block_of(i);
-    return {std::bit_cast<double>(block[0]), std::bit_cast<double>(block[1]),
-            std::bit_cast<double>(block[2])};
+    std::array<double, 3> c;
+    std::memcpy(c.data(), block_of(i), sizeof c);
+    return {c[0], c[1], c[2]};
   }
   void set_centre(Index i, const Vec3<double>& c) {
-    std::uint64_t* block = block_of(i);
-    for (int a = 0; a < 3; ++a) block[a] = std::bit_cast<std::uint64_t>(c[a]);
+    const std::array<double, 3> values{c[0], c[1], c[2]};
+    std::memcpy(block_of(i), values.data(), sizeof values);
   }
 
   // Code of the shift (sx, sy, sz) ∈ {−1, 0, 1}³ periods, and its opposite.
@@ -227,7 +236,7 @@ class ShellLists {
     const double range2 = range_ * range_;
     // (Sized here, not in setup: a restored checkpoint brings its capacity but no scratch.)
     if (near_.size() < std::size_t(capacity_) + 2) near_.assign(std::size_t(capacity_) + 2, 0);
-    std::uint64_t* near = near_.data();
+    Word* near = near_.data();
     int found = 0;
     for (int a = 0; a < 3; ++a) {
       // With fewer than three cells along an axis every cell is adjacent: visit each once.
@@ -268,7 +277,7 @@ class ShellLists {
     }
     if (found > capacity_) overflow();
     for (int k = 0; k < found; ++k) {
-      const std::uint64_t word = near[std::size_t(k)];
+      const Word word = near[std::size_t(k)];
       f(partner_of(word), shift_of(word));
     }
   }
@@ -277,10 +286,10 @@ class ShellLists {
     append(i, entry(j, shift));
     append(j, entry(std::int32_t(i), opposite(shift)));
   }
-  void append(Index i, std::uint64_t word) {
-    std::uint64_t* block = block_of(i);
-    std::uint64_t& count = block[length_word];
-    if (count == std::uint64_t(capacity_)) overflow();
+  void append(Index i, Word word) {
+    Word* block = block_of(i);
+    Word& count = block[length_word];
+    if (count == Word(capacity_)) overflow();
     block[head_words + count++] = word;
   }
   [[noreturn]] void overflow() const {
@@ -288,10 +297,10 @@ class ShellLists {
                        " entries): spheres overlap or the skin is too large");
   }
   void remove_entry(std::int32_t owner, std::int32_t partner) {
-    std::uint64_t* block = block_of(owner);
-    std::uint64_t* list = block + head_words;
-    std::uint64_t& count = block[length_word];
-    for (std::uint64_t k = 0; k < count; ++k) {
+    Word* block = block_of(owner);
+    Word* list = block + head_words;
+    Word& count = block[length_word];
+    for (Word k = 0; k < count; ++k) {
       if (partner_of(list[k]) == partner) {
         list[k] = list[--count];
         return;
@@ -327,11 +336,11 @@ class ShellLists {
   int capacity_ = 0;
   Index size_ = 0;
   std::size_t stride_ = head_words;
-  std::vector<std::uint64_t> words_;  // one block of stride_ words per sphere
+  std::vector<Word> words_;  // one block of stride_ words per sphere
   std::array<Vec3<double>, 27> shifts_{};
   detail::CellMembership members_;
   // Scratch of for_each_centre_near: one slot more than a list holds, the overflow's.
-  std::vector<std::uint64_t> near_;
+  std::vector<Word> near_;
 };
 
 }  // namespace granlayer
