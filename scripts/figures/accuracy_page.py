@@ -413,7 +413,7 @@ def hard_sampling(ctx):
     for (every,), runs in sorted(groups.items()):
         seconds = float(np.mean([r["wall_seconds"] for r in runs]))
         rows.append((every, runs, seconds))
-        if abs(every - 1) < 1e-12:
+        if abs(every - 1) < 1e-12:  # the reference row of the cost column
             base = seconds
     for every, runs, seconds in rows:
         psi_err = np.mean([r["psi8_error"] for r in runs])
@@ -438,7 +438,7 @@ def hard_sampling(ctx):
     text = (f"N = {n}, ρ = {rho:.3f}, {len(next(iter(groups.values())))} seeds per row.\n\n" +
             table(["collisions per sphere (× N) between samples", "samples", "Ψ8 error bar (block average)",
                    "Ψ8 scatter between seeds", "P_xy/T error bar", "P_xy/T scatter between seeds",
-                   "wall-clock s", "cost relative to the default (1)", "on the Pareto front (cost, Ψ8 error bar)"],
+                   "wall-clock s", "cost relative to sampling every 1", "on the Pareto front (cost, Ψ8 error bar)"],
                   out))
     if best is not None:
         text += (f"\n\nCheapest interval whose Ψ8 error bar is within 10 % of the finest sampling's: "

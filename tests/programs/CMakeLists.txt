@@ -14,12 +14,22 @@ set_tests_properties(runner.hard.refuses_bad_density runner.hard.refuses_unknown
   PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(runner.hard.slab runner.hard.list PROPERTIES
   PASS_REGULAR_EXPRESSION "\"max_overlap\": 0[,.e]")
-# 20000 collisions of 300 spheres are 67 per sphere: 66 samples at the default interval of
-# one collision per sphere, 266 at 0.25.
+# 20000 collisions of 300 spheres are 67 per sphere: 16 samples at the default interval of
+# four collisions per sphere, 266 at 0.25.
 add_test(NAME runner.hard.sample_every
   COMMAND granlayer-hard --n 300 --density 0.7 --collisions 20000 --sample-every 0.25 --json)
 set_tests_properties(runner.hard.sample_every PROPERTIES
   PASS_REGULAR_EXPRESSION "\"samples\": 2[0-9][0-9], \"sample_every\": 0.25," LABELS runner)
+add_test(NAME runner.hard.sample_every_default
+  COMMAND granlayer-hard --n 300 --density 0.7 --collisions 20000 --json)
+set_tests_properties(runner.hard.sample_every_default PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"samples\": 1[0-9], \"sample_every\": 4," LABELS runner)
+# A measurement shorter than the default interval (600 collisions: 2 per sphere) is sampled
+# once, at its end, instead of refused: the default shrinks to the measurement.
+add_test(NAME runner.hard.sample_every_default_short_run
+  COMMAND granlayer-hard --n 300 --density 0.7 --collisions 600 --json)
+set_tests_properties(runner.hard.sample_every_default_short_run PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"samples\": 1, \"sample_every\": 2," LABELS runner)
 add_test(NAME runner.hard.refuses_zero_sample_interval
   COMMAND granlayer-hard --n 300 --density 0.7 --sample-every 0)
 set_tests_properties(runner.hard.refuses_zero_sample_interval PROPERTIES

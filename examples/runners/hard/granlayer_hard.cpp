@@ -97,6 +97,15 @@ std::string normal_virial(const HardResults& r, const HardScene& scene) {
   return text;
 }
 
+// The sampling interval in collisions per sphere; null for vibrated scenes, which sample ten
+// times per period instead.
+std::string sample_every_text(const HardScene& scene) {
+  if (!scene.sample_every) return "null";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", *scene.sample_every);
+  return text;
+}
+
 // `record`: the JSON fields naming the library version and the effective scene.
 void print(const HardResults& r, const HardScene& scene, bool json, const std::string& record) {
   const double cps = r.collisions_per_second();
@@ -112,7 +121,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         "\"temperature_vertical\": %.10g, \"pressure_lateral\": %.10g, "
         "\"pressure_lateral_error\": %.6g, \"pressure_normal\": %.10g, "
         "\"pressure_normal_virial\": %s, \"psi8\": %.10g, \"psi8_error\": %.6g, "
-        "\"samples\": %td, \"sample_every\": %.6g, "
+        "\"samples\": %td, \"sample_every\": %s, "
         "\"forcing\": \"%s\", \"dissipation\": \"%s\", \"kick\": %.10g, "
         "\"kicks_per_collision\": %.10g, \"power_in\": %.10g, \"power_out\": %.10g, "
         "\"momentum\": [%.10g, %.10g, %.10g], \"velocity_kurtosis_horizontal\": %.6g, "
@@ -128,7 +137,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         r.energy_drift, r.max_overlap, r.temperature.total,
         r.temperature.horizontal, r.temperature.vertical, r.pressure_lateral,
         r.pressure_lateral_error, r.pressure_normal, normal_virial(r, scene).c_str(), r.psi8,
-        r.psi8_error, r.samples, scene.sample_every, scene.forcing.c_str(),
+        r.psi8_error, r.samples, sample_every_text(scene).c_str(), scene.forcing.c_str(),
         scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
         r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical, vibrated_fields(r, scene).c_str(),
@@ -251,8 +260,7 @@ int main(int argc, char** argv) {
       ->check(above_zero_up_to(programs::most_kicks_per_collision));
   app.add_option("--sample-every", scene.sample_every,
                  "sphere-sphere collisions per sphere (x N) between samples of Psi8 and the pressures, "
-                 "in (0, 1e6]")
-      ->capture_default_str()
+                 "in (0, 1e6]; default 4, or the whole measurement when shorter")
       ->check(above_zero_up_to(1e6));
   // The plates' flags, shared with granlayer-soft; here only with --forcing vibrated.
   const std::string vibrated_only = "vibrated: ";

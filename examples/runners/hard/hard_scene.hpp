@@ -8,7 +8,7 @@
 // temperature. --kick is the kick's standard deviation per component: in the units above for
 // inelastic runs (default 0.1), in units of √(2T) with T the initial temperature for the global
 // sink (the paper's 0.1, the default). Ψ8 and the pressures are sampled at fixed time intervals
-// (`sample_every` × N sphere–sphere collisions apart, N by default, converted to time with the
+// (`sample_every` × N sphere–sphere collisions apart, 4 N by default, converted to time with the
 // collision rate of the equilibration); their error bars come from block averaging.
 //
 // --forcing vibrated: the plates vibrate together, z_b = A sin(2πνt), under gravity, as in the
@@ -78,6 +78,11 @@ inline const std::vector<std::string> forcing_names = {"none", "global-kick", "l
 inline const std::vector<std::string> dissipation_names = {"inelastic", "global-sink"};
 /// The kick's standard deviation when none is given (units: see the file comment).
 inline constexpr double default_kick = 0.1;
+/// Collisions per sphere (× N) between samples when --sample-every is not given. The sampling
+/// study of docs/accuracy.md finds the same error bars of Ψ8 and the pressures from every 0.125
+/// to every 4 (the order's correlation time is longer), while each Ψ8 snapshot costs O(N): at
+/// every 1 sampling took a fifth of the run (docs/performance.md).
+inline constexpr double default_sample_every = 4;
 /// The most pair kicks per collision the runners take: a collision's kicks are all given before
 /// the next event, so the cost of a collision grows with them (at 1e4, 10^4 collisions took
 /// minutes), and stronger driving is a larger kick.
@@ -107,7 +112,9 @@ struct HardScene {
   std::string dissipation = "inelastic";
   std::optional<double> kick;  // default: default_kick
   double kicks_per_collision = 1;
-  double sample_every = 1;  // collisions per sphere (× N) between samples of Ψ8 and the pressures
+  // Collisions per sphere (× N) between samples of Ψ8 and the pressures; default:
+  // default_sample_every, or the whole measurement when that is shorter. Vibrated: not used.
+  std::optional<double> sample_every;
   // --forcing vibrated only:
   std::optional<double> frequency;    // ν (Hz)
   std::optional<double> gamma_accel;  // Γ = A (2πν)² / g
@@ -251,8 +258,8 @@ inline std::vector<SceneEntry> scene_entries(const HardScene& s) {
       {"skin", number(s.skin), false},
       {"seed", std::to_string(s.seed), false},
       {"equilibrate", std::to_string(s.equilibrate), false},
-      {"collisions", std::to_string(s.collisions), false},
-      {"sample-every", number(s.sample_every), false}};
+      {"collisions", std::to_string(s.collisions), false}};
+  if (s.sample_every) entries.push_back({"sample-every", number(*s.sample_every), false});
   if (s.kick) entries.push_back({"kick", number(*s.kick), false});
   auto optional_number = [&](const char* key, const std::optional<double>& value) {
     if (value) entries.push_back({key, number(*value), false});
@@ -564,7 +571,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       } else {
         m.next_sample = std::numeric_limits<double>::infinity();
         m.first_interval_end =
-            engine->counts().collisions + std::max<std::int64_t>(1, std::llround(scene.sample_every * double(n)));
+            engine->counts().collisions + std::max<std::int64_t>(1, std::llround(*scene.sample_every * double(n)));
       }
     }
     const bool counted = m.sample_interval <= 0;  // the first interval, in collisions
@@ -596,7 +603,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
         m.sample_interval = 0;
         m.first_interval_end =
             engine->counts().collisions +
-            std::max<std::int64_t>(1, std::llround(scene.sample_every * double(n)));
+            std::max<std::int64_t>(1, std::llround(*scene.sample_every * double(n)));
         continue;
       }
     }
@@ -869,7 +876,7 @@ inline void check_combination(const HardScene& scene) {
                                        "allowed only with --forcing global-kick, local-kick or "
                                        "hot-wall");
     }
-    if (scene.sample_every != 1) {
+    if (scene.sample_every) {
       throw ParameterError("sample-every", "--sample-every with --forcing vibrated: vibrated "
                                            "scenes sample ten times per period");
     }
@@ -954,10 +961,16 @@ inline HardScene resolve(HardScene scene) {
   }
   if (scene.forcing != "none" && !scene.vibrated()) scene.kick = scene.kick.value_or(default_kick);
   // Samples come every sample_every × N collisions: a measurement shorter than one has none.
-  const double per_sample = scene.sample_every * double(n);
+  // Left out, the interval is the default, or the whole measurement when that is shorter.
+  if (!scene.vibrated() && !scene.sample_every) {
+    double every = default_sample_every;
+    if (scene.collisions > 0) every = std::min(every, double(scene.collisions) / double(n));
+    scene.sample_every = every;
+  }
+  const double per_sample = scene.sample_every.value_or(0) * double(n);
   if (!scene.vibrated() && scene.collisions > 0 && double(scene.collisions) < per_sample) {
     throw ParameterError("sample-every",
-                         "--sample-every " + detail::format_value(scene.sample_every) +
+                         "--sample-every " + detail::format_value(*scene.sample_every) +
                              ": a sample every " + detail::format_value(per_sample) +
                              " collisions (x N = " + std::to_string(n) + "), more than the " +
                              std::to_string(scene.collisions) +
