@@ -71,6 +71,7 @@
 
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/random_placement.hpp"
+#include "granlayer/init/sphere_sizes.hpp"
 #include "granlayer/init/velocities.hpp"
 
 #include "granlayer/observe/block_average.hpp"
