@@ -2,9 +2,11 @@
 // that uses atan2 and exp(8iθ) directly.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "granlayer/core/error.hpp"
@@ -182,4 +184,89 @@ TEST_CASE("Psi8 refuses a bad cutoff or a box smaller than twice the cutoff", "[
   CHECK_THROWS_AS(Psi8Meter<Slab<>>(Slab<>{.lx = 20, .ly = 20}, 0.0), ParameterError);
   CHECK_THROWS_AS(Psi8Meter<Slab<>>(Slab<>{.lx = 20, .ly = 20}, 11.0), ParameterError);
   CHECK_THROWS_AS(Psi8Meter<Slab<>>(Slab<>{.lx = 2.6, .ly = 20}), ParameterError);
+}
+
+TEST_CASE("a mixture's psi8 scales each pair's cutoff by its contact distance", "[psi8]") {
+  const Slab<> slab{.lx = 20, .ly = 20, .height = 1.75};
+  Psi8Meter<Slab<>> meter(slab, Psi8Meter<Slab<>>::default_cutoff, /*largest_diameter=*/1.5);
+  SECTION("a pair 1.5 apart is a bond for two large spheres and not for two small ones") {
+    Matrix3X<double> p(3, 2);
+    p.col(0) = Vec3<double>(5, 5, 0.875);
+    p.col(1) = Vec3<double>(6.5, 5, 0.875);
+    ArrayX<double> large(2), small(2), mixed(2);
+    large << 1.2, 1.2;  // 1.35 × 1.2 = 1.62 > 1.5
+    small << 1.0, 1.0;  // 1.35 > 1.5? no
+    mixed << 1.0, 1.3;  // 1.35 × 1.15 = 1.5525 > 1.5
+    meter.measure(p, large);
+    CHECK(meter.neighbor_counts() == std::vector<int>{1, 1});
+    meter.measure(p, small);
+    CHECK(meter.neighbor_counts() == std::vector<int>{0, 0});
+    meter.measure(p, mixed);
+    CHECK(meter.neighbor_counts() == std::vector<int>{1, 1});
+  }
+  SECTION("one size given as diameters measures as the one-size meter, bit for bit") {
+    Random random(8);
+    Matrix3X<double> p(3, 400);
+    for (Index i = 0; i < p.cols(); ++i) {
+      p.col(i) = Vec3<double>(random.uniform(0, 20), random.uniform(0, 20), random.uniform(0.5, 1.25));
+    }
+    // The same meter (the same cells, so the same order of pairs and of the sums).
+    const Psi8 one_size = meter.measure(p);
+    const std::vector<int> one_size_counts = meter.neighbor_counts();
+    const Psi8 as_mixture = meter.measure(p, ArrayX<double>::Ones(400));
+    CHECK(as_mixture.global == one_size.global);
+    CHECK(as_mixture.mean_magnitude == one_size.mean_magnitude);
+    CHECK(meter.neighbor_counts() == one_size_counts);
+    // A meter sized for one diameter finds the same bonds, summed in another order.
+    Psi8Meter<Slab<>> plain(slab);
+    CHECK_THAT(plain.measure(p).global, WithinAbs(one_size.global, 1e-12));
+    CHECK(plain.neighbor_counts() == one_size_counts);
+  }
+  SECTION("a square crystal of two sizes keeps Psi8 = 1") {
+    // The two-layer square crystal of side a = 1 projects onto a square lattice of spacing
+    // 1/√2: its shells lie at 0.707, 1 and 1.414 (bonds at multiples of 45°), then 1.581 (at
+    // 18.4°). With diameters 1 and 1.1 the cutoffs are 1.35, 1.4175 and 1.485: the third shell
+    // counts for pairs with a large sphere and not for two small ones, the fourth for none, so
+    // every ψ8_i stays 1 while the neighbour counts follow the sizes.
+    double side = 0;
+    const auto p = square_bilayer(1.0, 8, false, side);
+    const Slab<> crystal_slab{.lx = side, .ly = side, .height = 1.75};
+    Psi8Meter<Slab<>> crystal_meter(crystal_slab, Psi8Meter<Slab<>>::default_cutoff, 1.1);
+    Random random(9);
+    ArrayX<double> d(p.cols());
+    for (Index i = 0; i < d.size(); ++i) d[i] = random.uniform() < 0.5 ? 1.0 : 1.1;
+    const Psi8 order = crystal_meter.measure(p, d);
+    CHECK_THAT(order.global, WithinAbs(1.0, 1e-12));
+    const auto& counts = crystal_meter.neighbor_counts();
+    Psi8Meter<Slab<>> one_size(crystal_slab);
+    one_size.measure(p);
+    for (Index i = 0; i < d.size(); ++i) {
+      CAPTURE(i, d[i]);
+      CHECK(one_size.neighbor_counts()[std::size_t(i)] == 8);
+      // A large sphere bonds with all four of its third shell; a small one with its large ones.
+      if (d[i] > 1.05) CHECK(counts[std::size_t(i)] == 12);
+      if (d[i] < 1.05) CHECK(counts[std::size_t(i)] >= 8);
+    }
+    CHECK(*std::max_element(counts.begin(), counts.end()) == 12);
+  }
+  SECTION("diameters the meter is not sized for are refused by name") {
+    Matrix3X<double> p(3, 2);
+    p.col(0) = Vec3<double>(5, 5, 0.875);
+    p.col(1) = Vec3<double>(7, 5, 0.875);
+    const auto refused = [&](const ArrayX<double>& d) {
+      try {
+        meter.measure(p, d);
+      } catch (const ParameterError& error) {
+        return error.parameter();
+      }
+      return std::string();
+    };
+    ArrayX<double> too_large(2), zero(2), one(1);
+    too_large << 1.0, 1.6;
+    zero << 1.0, 0.0;
+    one << 1.0;
+    CHECK(refused(too_large) == "diameters");
+    CHECK(refused(zero) == "diameters");
+    CHECK(refused(one) == "diameters");
+  }
 }

@@ -7,12 +7,18 @@
 /// the x axis; a sphere with no neighbour has ψ8_i = 0. The global value is
 /// Ψ8 = |(1/N) Σ_i ψ8_i|. (The paper prints e^{8πiθ}; the factor is 8, see docs/paper.md.)
 ///
+/// In a mixture the cutoff scales with each pair's contact distance: j is i's neighbour within
+/// 1.35 (d_i + d_j)/2, so that a pair of large spheres in contact, or of small ones, is a bond
+/// alike, and a small sphere beside a large one is not missed or overcounted for the size of
+/// its partner.
+///
 /// Projected, the two-layer square crystal is a square lattice rotated by 45° against its own
 /// layers, every bond at a multiple of 45°, so Ψ8 = 1 for any lattice constant below the cutoff
 /// and at any in-plane rotation. A random gas gives Ψ8 of order 1/√N, while the mean of |ψ8_i|
 /// stays near 0.4: the two are reported apart.
 
 #include <complex>
+#include <string>
 #include <vector>
 
 #include "granlayer/core/error.hpp"
@@ -43,14 +49,40 @@ class Psi8Meter {
   static constexpr double default_cutoff = 1.35;
 
   /// A meter for `geometry` with neighbour cutoff `cutoff` (in units of the diameter, allowed
-  /// (0, 10]). Throws ParameterError if the box is shorter than twice the cutoff in x or y.
-  explicit Psi8Meter(const G& geometry, double cutoff = default_cutoff)
+  /// (0, 10]). For mixtures, `largest_diameter` (a length, > 0; the geometry's diameter when
+  /// left out) bounds the diameters the mixture measure may be given. Throws ParameterError if
+  /// the box is shorter than twice the largest cutoff in x or y.
+  explicit Psi8Meter(const G& geometry, double cutoff = default_cutoff,
+                     double largest_diameter = 0)
       : geometry_(geometry),
-        cutoff_(static_cast<scalar_type>(checked_cutoff(cutoff) * geometry.diameter)),
-        grid_(geometry, cutoff_, CellLayout::columns) {}
+        ratio_(checked_cutoff(cutoff)),
+        largest_diameter_(checked_largest(largest_diameter, geometry.diameter)),
+        cutoff_(static_cast<scalar_type>(ratio_ * geometry.diameter)),
+        grid_(geometry, static_cast<scalar_type>(ratio_ * largest_diameter_), CellLayout::columns) {}
 
-  /// Ψ8 of `positions` (one column per sphere).
+  /// Ψ8 of `positions` (one column per sphere), all of the geometry's diameter.
   Psi8 measure(const Matrix3X<scalar_type>& positions) {
+    const scalar_type cutoff2 = cutoff_ * cutoff_;
+    return measure_with(positions, [cutoff2](Index, Index) { return cutoff2; });
+  }
+
+  /// Ψ8 of a mixture: sphere i has diameter `diameters[i]` (a length, in (0, largest_diameter]),
+  /// and a pair's cutoff is the cutoff times its contact distance (d_i + d_j)/2. Throws
+  /// ParameterError naming "diameters" for another count or a diameter outside that range.
+  Psi8 measure(const Matrix3X<scalar_type>& positions, const ArrayX<double>& diameters) {
+    check_diameters(diameters, positions.cols());
+    const double half_ratio = 0.5 * ratio_;
+    return measure_with(positions, [&diameters, half_ratio](Index i, Index j) {
+      const double reach = half_ratio * (diameters[i] + diameters[j]);
+      return static_cast<scalar_type>(reach * reach);
+    });
+  }
+
+ private:
+  // The measure with the squared cutoff of pair (i, j) from `cutoff2_of` (a constant for one
+  // diameter: the compiler folds it, and the loop is the one-size loop).
+  template <class Cutoff2>
+  Psi8 measure_with(const Matrix3X<scalar_type>& positions, Cutoff2&& cutoff2_of) {
     const Index n = positions.cols();
     sums_.assign(static_cast<std::size_t>(n), {0.0, 0.0});
     counts_.assign(static_cast<std::size_t>(n), 0);
@@ -60,14 +92,14 @@ class Psi8Meter {
     for (Index i = 0; i < n; ++i) wrapped_.col(i) = geometry_.wrap(positions.col(i).eval());
     grid_.rebuild(wrapped_);
     const Vec3<scalar_type> period = geometry_.lengths();
-    const scalar_type cutoff2 = cutoff_ * cutoff_;
     grid_.for_each_candidate_pair([&](Index i, Index j) {
       scalar_type dx = wrapped_(0, i) - wrapped_(0, j);
       scalar_type dy = wrapped_(1, i) - wrapped_(1, j);
       dx += scalar_type(detail::nearest_image_shift(dx, period.x())) * period.x();
       dy += scalar_type(detail::nearest_image_shift(dy, period.y())) * period.y();
       const scalar_type r2 = dx * dx + dy * dy;
-      if (r2 >= cutoff2 || r2 == scalar_type(0)) return;  // coincident in projection: no angle
+      // Coincident in projection: no angle.
+      if (r2 >= cutoff2_of(i, j) || r2 == scalar_type(0)) return;
       // e^{8iθ} = (w/|w|)^8 with w = dx + i dy, by three squarings and no trigonometry.
       // The bond seen from j has θ + π, and e^{8iπ} = 1, so both ends get the same term.
       std::complex<double> w{double(dx), double(dy)};
@@ -92,6 +124,7 @@ class Psi8Meter {
     return {std::abs(total) / double(n), magnitude / double(n)};
   }
 
+ public:
   /// ψ8_i of every sphere from the last `measure`.
   [[nodiscard]] const std::vector<std::complex<double>>& per_particle() const { return sums_; }
 
@@ -103,8 +136,32 @@ class Psi8Meter {
     require_in_range("cutoff", cutoff, 1e-6, 10.0, "(0, 10] diameters");
     return cutoff;
   }
+  static double checked_largest(double largest, double diameter) {
+    if (largest == 0) return diameter;
+    require_positive("largest_diameter", largest);
+    return largest;
+  }
+  void check_diameters(const ArrayX<double>& diameters, Index n) const {
+    if (diameters.size() != n) {
+      throw ParameterError("diameters", "granlayer: 'diameters' has " +
+                                            std::to_string(diameters.size()) +
+                                            " values; it must have one per sphere (" +
+                                            std::to_string(n) + ")");
+    }
+    for (Index i = 0; i < n; ++i) {
+      if (!(diameters[i] > 0 && diameters[i] <= largest_diameter_)) {
+        throw ParameterError("diameters", "granlayer: sphere " + std::to_string(i) +
+                                              " has diameter " + detail::format_value(diameters[i]) +
+                                              "; allowed: (0, " +
+                                              detail::format_value(largest_diameter_) +
+                                              "] (the meter's largest_diameter)");
+      }
+    }
+  }
 
   G geometry_;
+  double ratio_;              // the cutoff in units of a pair's contact distance
+  double largest_diameter_;   // what the cell grid is sized for
   scalar_type cutoff_;
   CellGrid<scalar_type> grid_;
   Matrix3X<scalar_type> wrapped_;  // the positions of the last measure, folded into the box
