@@ -8,6 +8,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
@@ -200,4 +202,71 @@ TEST_CASE("thermal_velocities: same seed same velocities, float storage", "[temp
   // Cast to float after the rescale: exact to float rounding (relative 2^-24 per component).
   CHECK_THAT(granlayer::granular_temperature(f).total, WithinRel(4.0, 1e-6));
   CHECK(f.cast<double>().rowwise().sum().norm() <= 1e-4);
+}
+
+TEST_CASE("species temperatures of a mixture, in the frame of its centre of mass",
+          "[temperature]") {
+  using granlayer::species_temperatures;
+  using granlayer::Temperature;
+  SECTION("one species of unit mass is the granular temperature") {
+    Random random(4);
+    Matrix3X<double> v(3, 500);
+    for (Index i = 0; i < v.cols(); ++i) v.col(i) << random.normal(), 2 * random.normal(), 0.5 + random.normal();
+    const Temperature whole = granlayer::granular_temperature(v);
+    const auto t = species_temperatures(v, std::vector<int>(500, 0), {1.0});
+    REQUIRE(t.size() == 1);
+    CHECK_THAT(t[0].total, WithinRel(whole.total, 1e-12));
+    CHECK_THAT(t[0].horizontal, WithinRel(whole.horizontal, 1e-12));
+    CHECK_THAT(t[0].vertical, WithinRel(whole.vertical, 1e-12));
+  }
+  SECTION("two species, each moving along its own axis, with the momentum zero") {
+    // Species 0 (mass 1): ±a along x; species 1 (mass 3): ±b along y. V = 0, so
+    // T_0 = a²/3 (horizontal a²/2), T_1 = 3 b²/3 (horizontal 3 b²/2), no vertical part.
+    const double a = 2.0, b = 0.5;
+    Matrix3X<double> v(3, 4);
+    v.col(0) << a, 0, 0;
+    v.col(1) << -a, 0, 0;
+    v.col(2) << 0, b, 0;
+    v.col(3) << 0, -b, 0;
+    // A uniform flow of the whole mixture changes no temperature.
+    v.colwise() += Eigen::Vector3d(0.3, -1.0, 7.0);
+    const auto t = species_temperatures(v, {0, 0, 1, 1}, {1.0, 3.0});
+    CHECK_THAT(t[0].total, WithinRel(a * a / 3, 1e-12));
+    CHECK_THAT(t[0].horizontal, WithinRel(a * a / 2, 1e-12));
+    CHECK_THAT(t[0].vertical, WithinAbs(0.0, 1e-12));
+    CHECK_THAT(t[1].total, WithinRel(3 * b * b / 3, 1e-12));
+    CHECK_THAT(t[1].horizontal, WithinRel(3 * b * b / 2, 1e-12));
+  }
+  SECTION("the frame is the mass-weighted one, and the mixture's temperature is the mean") {
+    // Species 0 (mass 1) at +u, species 1 (mass 3) at −u/3: the momentum is zero, so each
+    // species' drift is its temperature, T_0 = u²/3 and T_1 = 3 (u/3)²/3 = u²/9.
+    const double u = 1.5;
+    Matrix3X<double> v(3, 2);
+    v.col(0) << u, 0, 0;
+    v.col(1) << -u / 3, 0, 0;
+    const auto t = species_temperatures(v, {0, 1}, {1.0, 3.0});
+    CHECK_THAT(t[0].total, WithinRel(u * u / 3, 1e-12));
+    CHECK_THAT(t[1].total, WithinRel(u * u / 9, 1e-12));
+    // Σ (N_k/N) T_k = Σ_i m_i |v_i − V|² / (3N), summed here sphere by sphere.
+    const double direct = (1.0 * u * u + 3.0 * (u / 3) * (u / 3)) / (3 * 2);
+    CHECK_THAT(0.5 * t[0].total + 0.5 * t[1].total, WithinRel(direct, 1e-12));
+  }
+  SECTION("a species without spheres has no temperature; bad labels and masses are refused") {
+    Matrix3X<double> v = Matrix3X<double>::Ones(3, 2);
+    const auto t = species_temperatures(v, {0, 0}, {1.0, 2.0});
+    CHECK(std::isnan(t[1].total));
+    const auto refused = [&](const std::vector<int>& labels, const std::vector<double>& masses) {
+      try {
+        (void)species_temperatures(v, labels, masses);
+      } catch (const granlayer::ParameterError& error) {
+        return error.parameter();
+      }
+      return std::string();
+    };
+    CHECK(refused({0}, {1.0}) == "species");
+    CHECK(refused({0, 2}, {1.0, 1.0}) == "species");
+    CHECK(refused({0, -1}, {1.0, 1.0}) == "species");
+    CHECK(refused({0, 1}, {1.0, 0.0}) == "masses");
+    CHECK(refused({0, 1}, {1.0, 2.0}).empty());
+  }
 }

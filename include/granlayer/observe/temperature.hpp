@@ -2,8 +2,15 @@
 /// \file
 /// Granular temperature: mean kinetic energy per degree of freedom, relative to the centre of
 /// mass, split into the horizontal (x–y) and vertical (z) parts that differ in a driven layer;
-/// and the rotational temperature of spinning (rough) spheres.
+/// the temperature of each species of a mixture, which a driven granular mixture does not
+/// share out equally; and the rotational temperature of spinning (rough) spheres.
 
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "granlayer/core/error.hpp"
 #include "granlayer/core/types.hpp"
 
 namespace granlayer {
@@ -25,6 +32,59 @@ Temperature granular_temperature(const Matrix3X<S>& velocities, double mass = 1.
   const Eigen::Vector3d per_axis = (v.colwise() - mean).rowwise().squaredNorm() / double(n);
   return {mass * per_axis.sum() / 3.0, mass * (per_axis.x() + per_axis.y()) / 2.0,
           mass * per_axis.z()};
+}
+
+/// Temperatures of each species of a mixture: sphere i belongs to species `species[i]` (0 …
+/// masses.size() − 1), whose spheres have mass `masses[k]`. Species k's temperature is
+/// m_k Σ_{i∈k} |v_i − V|² / (3 N_k), split as granular_temperature's, with V the mixture's
+/// centre-of-mass velocity Σ m_i v_i / Σ m_i: the frame of the mixture's flow, in which a
+/// species drifting against the others carries its drift as temperature. Equipartition would
+/// give every species the same temperature; the mixture's own temperature is Σ_k (N_k/N) T_k.
+/// A species without spheres gets NaN. Throws ParameterError naming "species" or "masses" for
+/// lists of the wrong length, a label out of range or a mass that is not positive and finite.
+template <class S>
+std::vector<Temperature> species_temperatures(const Matrix3X<S>& velocities,
+                                              const std::vector<int>& species,
+                                              const std::vector<double>& masses) {
+  const Index n = velocities.cols();
+  if (species.size() != std::size_t(n)) {
+    throw ParameterError("species", "granlayer: 'species' has " + std::to_string(species.size()) +
+                                        " labels; it must have one per sphere (" +
+                                        std::to_string(n) + ")");
+  }
+  for (const double m : masses) require_positive("masses", m);
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  double total_mass = 0;
+  for (Index i = 0; i < n; ++i) {
+    const int k = species[std::size_t(i)];
+    if (k < 0 || std::size_t(k) >= masses.size()) {
+      throw ParameterError("species", "granlayer: sphere " + std::to_string(i) + " has species " +
+                                          std::to_string(k) + "; allowed: [0, " +
+                                          std::to_string(int(masses.size()) - 1) +
+                                          "] (one mass per species)");
+    }
+    momentum += masses[std::size_t(k)] * velocities.col(i).template cast<double>();
+    total_mass += masses[std::size_t(k)];
+  }
+  const Eigen::Vector3d mean = n > 0 ? Eigen::Vector3d(momentum / total_mass) : Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> squares(masses.size(), Eigen::Vector3d::Zero());
+  std::vector<Index> counts(masses.size(), 0);
+  for (Index i = 0; i < n; ++i) {
+    const auto k = std::size_t(species[std::size_t(i)]);
+    squares[k] += (velocities.col(i).template cast<double>() - mean).cwiseAbs2();
+    ++counts[k];
+  }
+  std::vector<Temperature> t(masses.size());
+  for (std::size_t k = 0; k < masses.size(); ++k) {
+    if (counts[k] == 0) {
+      const double none = std::numeric_limits<double>::quiet_NaN();
+      t[k] = {none, none, none};
+      continue;
+    }
+    const Eigen::Vector3d per_axis = masses[k] * squares[k] / double(counts[k]);
+    t[k] = {per_axis.sum() / 3.0, (per_axis.x() + per_axis.y()) / 2.0, per_axis.z()};
+  }
+  return t;
 }
 
 /// Rotational temperature of spheres spinning at `angular_velocities` (3 × N, ω), of mass
