@@ -77,6 +77,7 @@
 #include "granlayer/observe/block_average.hpp"
 #include "granlayer/observe/collisional_pressure.hpp"
 #include "granlayer/observe/energy_input.hpp"
+#include "granlayer/observe/gap_profile.hpp"
 #include "granlayer/observe/layer_fields.hpp"
 #include "granlayer/observe/psi8.hpp"
 #include "granlayer/observe/temperature.hpp"
