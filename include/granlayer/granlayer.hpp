@@ -84,5 +84,6 @@
 #include "granlayer/observe/velocity_distribution.hpp"
 #include "granlayer/observe/xy_bins.hpp"
 
+#include "granlayer/analysis/hard_sphere_mixture.hpp"
 #include "granlayer/analysis/homogeneous_cooling.hpp"
 #include "granlayer/analysis/three_segment_fit.hpp"
