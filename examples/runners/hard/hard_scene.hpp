@@ -571,7 +571,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       } else {
         m.next_sample = std::numeric_limits<double>::infinity();
         m.first_interval_end =
-            engine->counts().collisions + std::max<std::int64_t>(1, std::llround(*scene.sample_every * double(n)));
+            engine->counts().collisions + std::max<std::int64_t>(1, std::llround(scene.sample_every.value_or(default_sample_every) * double(n)));
       }
     }
     const bool counted = m.sample_interval <= 0;  // the first interval, in collisions
@@ -603,7 +603,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
         m.sample_interval = 0;
         m.first_interval_end =
             engine->counts().collisions +
-            std::max<std::int64_t>(1, std::llround(*scene.sample_every * double(n)));
+            std::max<std::int64_t>(1, std::llround(scene.sample_every.value_or(default_sample_every) * double(n)));
         continue;
       }
     }

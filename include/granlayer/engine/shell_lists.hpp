@@ -122,7 +122,8 @@ class ShellLists {
 
   /// Asks for sphere `i`'s list and centre ahead of a prediction (a cache hint only).
   void prefetch(Index i) const {
-    // The head and the first twelve entries: past the mean list length at ρ = 0.75.
+    // Two lines from the block's start: the head and at least 16 entries, past the mean list
+    // length at ρ = 0.75 (about 10 at the default skin).
     const Word* block = block_of(i);
     detail::prefetch(block);
     detail::prefetch(block + 16);
@@ -192,9 +193,9 @@ class ShellLists {
   // list, so that a prediction finds all it needs of its own in one or two cache lines. An
   // entry is one word: the partner in the low 27 bits, in the high 5 the code of its periodic
   // shift, one of the 27 combinations of −1, 0, +1 periods per axis (an index into shifts_).
-  // Half the width of a partner and shift in two words: at large N the lists are the largest
-  // array an event reads, and the denser they are, the more of them the caches hold
-  // (docs/notes/performance-log.md, "Event-driven engine at scale").
+  // Entries of 32 bits, not 64: at large N the lists are the largest array an event reads, and
+  // the denser they are, the more of them the caches hold (docs/notes/performance-log.md,
+  // "Event-driven engine at scale").
   using Word = std::uint32_t;
   static constexpr int head_words = 8;   // centre x, y, z (two words each), length, unused
   static constexpr int length_word = 6;
