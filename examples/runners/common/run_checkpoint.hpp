@@ -1,9 +1,12 @@
 #pragma once
 // A runner's checkpoint file: its scene, the engine's whole state, then what the runner keeps
 // beside it (its averages and progress), in that order. granlayer-hard and granlayer-soft
-// write and read theirs through these two functions.
+// write, read and check theirs through these functions.
 #include <optional>
 #include <string>
+
+#include <granlayer/core/error.hpp>
+#include <granlayer/core/types.hpp>
 
 #include <granlayer/checkpoint/checkpoint_file.hpp>
 #include <granlayer/checkpoint/state_archive.hpp>
@@ -38,6 +41,15 @@ void read_run_checkpoint(const CheckpointContents& resumed, const std::string& k
   engine.emplace(Engine::restore(reader));
   reader(kept);
   reader.expect_end();
+}
+
+/// Throws RuntimeError naming the checkpoint `path` unless the restored state holds the
+/// `n` spheres its scene says (`spheres`): an edited file summed again passes the checksum.
+inline void require_state_size(const std::string& path, Index n, Index spheres) {
+  if (spheres != n) {
+    throw RuntimeError("checkpoint " + path + " refused: its scene has n = " + std::to_string(n) +
+                       ", its state " + std::to_string(spheres) + " spheres");
+  }
 }
 
 }  // namespace granlayer::programs

@@ -91,19 +91,7 @@ std::string rough_fields(const HardResults& r, const HardScene& scene) {
 // The virial's P_zz as JSON: null under gravity, where the pressure observer takes v_z as
 // constant between a sphere's events (the lateral pressure and the plates' one stay exact).
 std::string normal_virial(const HardResults& r, const HardScene& scene) {
-  if (scene.vibrated()) return "null";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", r.pressure_normal_virial);
-  return text;
-}
-
-// The sampling interval in collisions per sphere; null for vibrated scenes, which sample ten
-// times per period instead.
-std::string sample_every_text(const HardScene& scene) {
-  if (!scene.sample_every) return "null";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", *scene.sample_every);
-  return text;
+  return number_or_null(scene.vibrated() ? std::nullopt : std::optional(r.pressure_normal_virial));
 }
 
 // `record`: the JSON fields naming the library version and the effective scene.
@@ -137,7 +125,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         r.energy_drift, r.max_overlap, r.temperature.total,
         r.temperature.horizontal, r.temperature.vertical, r.pressure_lateral,
         r.pressure_lateral_error, r.pressure_normal, normal_virial(r, scene).c_str(), r.psi8,
-        r.psi8_error, r.samples, sample_every_text(scene).c_str(), scene.forcing.c_str(),
+        r.psi8_error, r.samples, number_or_null(scene.sample_every).c_str(), scene.forcing.c_str(),
         scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
         r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical, vibrated_fields(r, scene).c_str(),

@@ -377,11 +377,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   Measurement m;
   if (resumed != nullptr) {
     read_run_checkpoint<HardScene>(*resumed, kind, control.resume, engine, m);
-    if (engine->size() != n) {
-      throw RuntimeError("checkpoint " + control.resume + " refused: its scene has n = " +
-                         std::to_string(n) + ", its state " + std::to_string(engine->size()) +
-                         " spheres");
-    }
+    require_state_size(control.resume, n, engine->size());
     // --collisions on resume counts the collisions still to measure.
     if (control.further >= 0) {
       scene.collisions = long(control.further) +
@@ -895,6 +891,14 @@ inline void check_combination(const HardScene& scene) {
   }
 }
 
+/// The box side that `scene.n` spheres fill at `scene.density` (a square slab of the scene's
+/// height, or a cube). `scene.n` must be set.
+inline double side_for_n(const HardScene& scene) {
+  return scene.geometry == "slab"
+             ? square_slab_for_density<double>(*scene.n, scene.density, scene.height).lx
+             : cubic_box_for_density<double>(*scene.n, scene.density).lx;
+}
+
 /// The scene with everything a run derives from it made explicit: both N and L, the collision
 /// counts, the wall restitution, the TC duration and the kick. Two scenes that resolve alike run
 /// alike (granlayer-sweep keys its rows on this).
@@ -903,10 +907,7 @@ inline HardScene resolve(HardScene scene) {
   // Given N, the side follows from the density; given L, N does (rounded). Given both (a
   // resolved scene), both stay.
   const bool slab = scene.geometry == "slab";
-  if (!scene.side) {
-    scene.side = slab ? square_slab_for_density<double>(*scene.n, scene.density, scene.height).lx
-                      : cubic_box_for_density<double>(*scene.n, scene.density).lx;
-  }
+  if (!scene.side) scene.side = side_for_n(scene);
   const double side = *scene.side;
   // The side from --n and --density, or N from --l and --density, within what the run takes.
   const double given_n = scene.n ? double(*scene.n)
@@ -1016,12 +1017,7 @@ inline HardResults run_scene(const HardScene& given, RunControl& control) {
       }
       control.check_stored_scene(values);
     }
-    const bool slab = scene.geometry == "slab";
-    const double side =
-        !scene.n ? 0.0
-        : slab   ? square_slab_for_density<double>(*scene.n, scene.density, scene.height).lx
-                 : cubic_box_for_density<double>(*scene.n, scene.density).lx;
-    if (!(scene.side && side == *scene.side)) {
+    if (!(scene.n && scene.side && side_for_n(scene) == *scene.side)) {
       throw RuntimeError("checkpoint " + control.resume + " refused: its box side is not the one "
                          "its n and density give");
     }

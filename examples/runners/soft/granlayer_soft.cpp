@@ -541,11 +541,7 @@ Results run(Scene scene, const Setup& setup, programs::RunControl& control,
   Results out;
   if (resumed != nullptr) {
     programs::read_run_checkpoint<Scene>(*resumed, kind, control.resume, engine, a);
-    if (engine->particles().size() != n) {
-      throw RuntimeError("checkpoint " + control.resume + " refused: its scene has n = " +
-                         std::to_string(n) + ", its state " +
-                         std::to_string(engine->particles().size()) + " spheres");
-    }
+    programs::require_state_size(control.resume, n, engine->particles().size());
   } else {
     Random random(scene.seed);
     RoughSphereStore<> store(n);
