@@ -5,6 +5,7 @@
 #include "granlayer/core/config.hpp"
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
+#include "granlayer/core/species_labels.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/core/version.hpp"
 

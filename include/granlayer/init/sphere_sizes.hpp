@@ -17,6 +17,7 @@
 
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
+#include "granlayer/core/species_labels.hpp"
 #include "granlayer/core/types.hpp"
 
 namespace granlayer {
@@ -103,20 +104,14 @@ struct SpeciesMix {
   return species;
 }
 
-/// The diameter of every sphere from its species.
+/// The diameter of every sphere from its species. Throws ParameterError naming "species" for a
+/// label outside the mix.
 [[nodiscard]] inline ArrayX<double> diameters_of(const SpeciesMix& mix,
                                                  const std::vector<int>& species) {
   mix.validate();
+  require_species_labels(species, mix.diameters.size());
   ArrayX<double> d(Index(species.size()));
-  for (std::size_t i = 0; i < species.size(); ++i) {
-    const int k = species[i];
-    if (k < 0 || std::size_t(k) >= mix.diameters.size()) {
-      throw ParameterError("species", "granlayer: sphere " + std::to_string(i) + " has species " +
-                                          std::to_string(k) + "; allowed: [0, " +
-                                          std::to_string(mix.diameters.size() - 1) + "]");
-    }
-    d[Index(i)] = mix.diameters[std::size_t(k)];
-  }
+  for (std::size_t i = 0; i < species.size(); ++i) d[Index(i)] = mix.diameters[std::size_t(species[i])];
   return d;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "granlayer/core/error.hpp"
+#include "granlayer/core/species_labels.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/geometry/slab.hpp"
 
@@ -41,14 +42,10 @@ class GapProfile {
                                           " labels; it must be empty or have one per sphere (" +
                                           std::to_string(n) + ")");
     }
+    require_species_labels(species, std::size_t(species_));
     const double per_height = double(bins_) / height_;
     for (Index i = 0; i < n; ++i) {
       const int k = species.empty() ? 0 : species[std::size_t(i)];
-      if (k < 0 || k >= species_) {
-        throw ParameterError("species", "granlayer: sphere " + std::to_string(i) +
-                                            " has species " + std::to_string(k) +
-                                            "; allowed: [0, " + std::to_string(species_ - 1) + "]");
-      }
       const double at = std::floor(positions(2, i) * per_height);
       const Index bin = at < 0 ? 0 : at >= double(bins_) ? bins_ - 1 : Index(at);
       ++counts_[std::size_t(k) * std::size_t(bins_) + std::size_t(bin)];

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "granlayer/core/error.hpp"
+#include "granlayer/core/species_labels.hpp"
 #include "granlayer/core/types.hpp"
 
 namespace granlayer {
@@ -53,18 +54,13 @@ std::vector<Temperature> species_temperatures(const Matrix3X<S>& velocities,
                                         std::to_string(n) + ")");
   }
   for (const double m : masses) require_positive("masses", m);
+  require_species_labels(species, masses.size());  // one mass per species
   Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
   double total_mass = 0;
   for (Index i = 0; i < n; ++i) {
-    const int k = species[std::size_t(i)];
-    if (k < 0 || std::size_t(k) >= masses.size()) {
-      throw ParameterError("species", "granlayer: sphere " + std::to_string(i) + " has species " +
-                                          std::to_string(k) + "; allowed: [0, " +
-                                          std::to_string(int(masses.size()) - 1) +
-                                          "] (one mass per species)");
-    }
-    momentum += masses[std::size_t(k)] * velocities.col(i).template cast<double>();
-    total_mass += masses[std::size_t(k)];
+    const double m = masses[std::size_t(species[std::size_t(i)])];
+    momentum += m * velocities.col(i).template cast<double>();
+    total_mass += m;
   }
   const Eigen::Vector3d mean = n > 0 ? Eigen::Vector3d(momentum / total_mass) : Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> squares(masses.size(), Eigen::Vector3d::Zero());
