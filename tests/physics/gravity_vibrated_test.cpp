@@ -23,7 +23,7 @@ struct PlateImpulses {
   static constexpr bool active = true;
   std::array<double, 2> impulse{};
   void start(double, const Vec3<double>&) {}
-  void velocity_changed(double, const Vec3<double>&, const Vec3<double>&) {}
+  void velocity_changed(double, double, const Vec3<double>&, const Vec3<double>&) {}
   void pair_collided(const Vec3<double>&, const Vec3<double>&) {}
   void plate_collided(int plate, double dvz) { impulse[std::size_t(plate)] += dvz; }
   void velocities_scaled(double, double) {}

@@ -95,3 +95,20 @@ TEST_CASE("spins are stored only for a rough rule, apart from what predictions r
                                             sizeof(RoughHardSphereCollision<double>) -
                                             sizeof(HardSphereCollision<double>));
 }
+
+namespace {
+struct Mixture : HardSpherePolicies {
+  using sizes = MixedSpheres;
+};
+}  // namespace
+
+TEST_CASE("spheres all alike store no diameter or mass; a mixture stores two arrays",
+          "[static][sizeof][mixture]") {
+  STATIC_REQUIRE(std::is_empty_v<detail::NoSphereSizes>);
+  STATIC_REQUIRE_FALSE(Plain::mixed);
+  // The flight record a prediction reads per candidate stays one cache line in both.
+  STATIC_REQUIRE(sizeof(detail::FlightRecord) == 64);
+  using Mixed = EventDrivenEngine<Slab<>, Mixture>;
+  STATIC_REQUIRE(sizeof(Mixed) <= sizeof(Plain) + sizeof(detail::PerSphereSizes) + 8);
+  STATIC_REQUIRE(sizeof(Mixed) >= sizeof(Plain) + sizeof(detail::PerSphereSizes));
+}

@@ -10,7 +10,7 @@
 /// |--------------------------|------------------|--------------------------------------------|
 /// | `R::scalar_type`         | S                | double for the event-driven engine         |
 /// | `R::sphere_state`        | type (optional)  | state the engine keeps per sphere for the  |
-/// |                          |                  | rule (spin, mass, species); none if absent |
+/// |                          |                  | rule (spin); none if absent                |
 /// | `r.pair(PairImpact)`     | `PairChange<S>`  | Δv of both spheres and the energy lost     |
 /// | `r.plate(PlateImpact)`   | `PlateChange<S>` | Δv of a sphere at a plate, in the plate's  |
 /// |                          |                  | frame, and the energy lost there           |
@@ -21,8 +21,9 @@
 /// The impacts (collision/impact.hpp) carry the normal, the relative velocity, the spheres'
 /// indices, the engine's elastic decision, the spheres' rule states, which `pair` and `plate`
 /// may change (they are called once per impact), and at a plate the least rebound the engine
-/// will give (the resting rule), which a rule with friction caps its tangential impulse by. Semantics: a pair's changes conserve
-/// momentum, `lost` is the kinetic energy the impact took out (>= 0 up to rounding), and an
+/// will give (the resting rule), which a rule with friction caps its tangential impulse by.
+/// A pair's impact carries both masses (1 for spheres all alike). Semantics: a pair's changes
+/// conserve momentum (m_i Δv_i + m_j Δv_j = 0), `lost` is the kinetic energy the impact took out (>= 0 up to rounding), and an
 /// impact marked elastic loses none.
 ///
 /// **ContactForceModel** (time-stepped soft spheres): forces per unit mass while spheres

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Smooth, frictionless hard spheres of equal mass with constant normal restitution: the
+/// Smooth, frictionless hard spheres with constant normal restitution: the
 /// event-driven engine's default collision rule (an ImpulsiveCollision).
 
 #include "granlayer/collision/impact.hpp"
@@ -33,17 +33,23 @@ struct HardSphereCollision {
     require_positive("wall_restitution", wall_restitution);
   }
 
-  /// Equal masses: Δv_i = −(1 + e)/2 (n·v_ij) n = −Δv_j; the loss is −Δv_i·(v_ij + Δv_i),
-  /// which is (1 − e²)/4 (n·v_ij)².
+  /// Δv_i = −(1 + e) (m_j/M) (n·v_ij) n and Δv_j = −(m_i/m_j) Δv_i, M = m_i + m_j: the
+  /// reduced mass μ = m_i m_j/M takes the impulse. The loss is −m_i Δv_i·(v_ij + (M/2m_j) Δv_i),
+  /// which is (1 − e²) μ (n·v_ij)²/2. Unit masses compile to the shares 1/2, and to the same
+  /// arithmetic as an equal-mass rule.
   template <class State>
   [[nodiscard]] GRANLAYER_INLINE PairChange<S> pair(const PairImpact<S, State>& impact) const {
     // The factor first: it is known before the impact's speed, off the dependency chain. The
     // change is filled member by member, which keeps it in registers in the engine's loop.
-    const S factor = impact.elastic ? S(-1) : -(S(1) + restitution) / S(2);
+    const S total = impact.first_mass + impact.second_mass;
+    const S first_share = impact.second_mass / total;
+    const S second_share = impact.first_mass / total;
+    const S reversal = impact.elastic ? S(-2) : -(S(1) + restitution);
     PairChange<S> change;
-    change.first = (factor * impact.normal_speed) * impact.normal;
-    change.second = -change.first;
-    change.lost = -change.first.dot(impact.velocity + change.first);
+    change.first = (reversal * first_share * impact.normal_speed) * impact.normal;
+    change.second = -((reversal * second_share * impact.normal_speed) * impact.normal);
+    change.lost = -impact.first_mass *
+                  change.first.dot(impact.velocity + change.first * (S(1) / (2 * first_share)));
     return change;
   }
 

@@ -34,7 +34,8 @@ struct sphere_state_of<Rule> {
 }  // namespace detail
 
 /// The per-sphere state a collision rule asks the engine to keep (`Rule::sphere_state`: spins
-/// of rough spheres, a mass, a species, a collision count), or NoSphereState.
+/// of rough spheres, a collision count), or NoSphereState. Masses are the engine's: the impacts
+/// carry them.
 template <class Rule>
 using sphere_state_t = typename detail::sphere_state_of<Rule>::type;
 
@@ -47,6 +48,10 @@ struct PairImpact {
   S velocity_scale;      ///< Real velocities are this times the ones given (> 0).
   Index first;           ///< i, in the caller's numbering of the spheres.
   Index second;          ///< j, likewise.
+  /// m_i and m_j, in the scene's mass unit (1 for spheres all alike, where they compile to
+  /// constants).
+  S first_mass = S(1);
+  S second_mass = S(1);
   /// The engine asks for an elastic collision: the TC model found either sphere collided less
   /// than t_c ago, or the dissipation policy keeps collisions elastic (a global sink).
   bool elastic;
@@ -58,9 +63,10 @@ struct PairImpact {
 template <class S>
 struct PairChange {
   Vec3<S> first;   ///< Δv_i.
-  Vec3<S> second;  ///< Δv_j (−Δv_i for equal masses: momentum is conserved).
+  Vec3<S> second;  ///< Δv_j: m_i Δv_i + m_j Δv_j = 0, momentum is conserved.
   /// Kinetic energy the impact took out, translation and whatever the rule's state carries
-  /// (spin), per unit sphere mass, in the given units squared; >= 0 up to rounding.
+  /// (spin), in the impact's mass unit times the given velocity units squared; >= 0 up to
+  /// rounding.
   S lost;
 };
 
@@ -82,7 +88,8 @@ struct PlateImpact {
   State& state;      ///< The sphere's rule state.
 };
 
-/// The rule's answer to a PlateImpact.
+/// The rule's answer to a PlateImpact (per unit mass of the sphere: a plate's impulse does not
+/// depend on it).
 template <class S>
 struct PlateChange {
   Vec3<S> velocity;  ///< Δv of the sphere (the same in the plate's frame and the box's).

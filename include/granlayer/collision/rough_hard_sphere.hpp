@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Rough hard spheres of equal mass: normal restitution e, tangential restitution β and,
+/// Rough hard spheres: normal restitution e, tangential restitution β and,
 /// when a friction coefficient is given, Walton's Coulomb cap (an ImpulsiveCollision that
 /// keeps a spin per sphere). The arithmetic is collision/rough_impulse.hpp's.
 ///
@@ -59,7 +59,7 @@ void require_friction(const char* name, S value) {
 }
 }  // namespace detail
 
-/// Equal rough spheres of unit mass (see the file comment for the conventions).
+/// Rough spheres, of the masses the impacts carry (see the file comment for the conventions).
 template <class S = double>
 struct RoughHardSphereCollision {
   using scalar_type = S;
@@ -96,7 +96,8 @@ struct RoughHardSphereCollision {
     require_positive("inertia", inertia);
   }
 
-  /// Rotational kinetic energy of one sphere per unit mass: q |u|²/2.
+  /// Rotational kinetic energy of one sphere per unit of its mass: q |u|²/2 (I = q m σ_i²/4
+  /// with the sphere's own diameter, u = (σ_i/2) ω).
   [[nodiscard]] S rotational_energy(const RoughSphereState& state) const {
     return S(0.5) * inertia * state.rim_velocity.squaredNorm();
   }
@@ -105,8 +106,9 @@ struct RoughHardSphereCollision {
   [[nodiscard]] GRANLAYER_INLINE PairChange<S> pair(const PairImpact<S, State>& impact) const {
     PairChange<S> change;
     if (impact.elastic) {
-      change.first = -impact.normal_speed * impact.normal;
-      change.second = -change.first;
+      const S total = impact.first_mass + impact.second_mass;
+      change.first = (S(-2) * (impact.second_mass / total) * impact.normal_speed) * impact.normal;
+      change.second = (S(2) * (impact.first_mass / total) * impact.normal_speed) * impact.normal;
       change.lost = S(0);
       return change;
     }
@@ -114,15 +116,19 @@ struct RoughHardSphereCollision {
     Vec3<S>& u_j = impact.second_state.rim_velocity;
     const Vec3<S> contact = impact.velocity - (u_i + u_j).cross(impact.normal);
     // g_n: the spins add nothing along the normal.
+    const S per_first_mass = S(1) / impact.first_mass;
+    const S per_second_mass = S(1) / impact.second_mass;
     const RoughImpulse<S> j =
         rough_impulse(impact.normal, contact, impact.normal_speed,
                       {restitution, tangential_restitution, friction},
-                      pair_compliance(S(1), S(1), inertia, inertia));
+                      pair_compliance(per_first_mass, per_second_mass, inertia, inertia));
+    // The impulse J at the contact point turns both rims the same way: Δu = −n × J_t/(q m).
     const Vec3<S> spin_change = impact.normal.cross(j.tangential) / -inertia;
-    u_i += spin_change;
-    u_j += spin_change;
-    change.first = j.impulse(impact.normal);
-    change.second = -change.first;
+    u_i += spin_change * per_first_mass;
+    u_j += spin_change * per_second_mass;
+    const Vec3<S> impulse = j.impulse(impact.normal);
+    change.first = impulse * per_first_mass;
+    change.second = -impulse * per_second_mass;
     change.lost = j.lost;
     return change;
   }

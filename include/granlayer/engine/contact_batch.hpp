@@ -52,6 +52,12 @@ class ContactBatch {
     vz_[k] = v.z();
     who_[k] = who;
   }
+  /// The same, for spheres touching at their own distance `contact` (a mixture: the mean of
+  /// the two diameters); the batch is then emptied by take_earliest_each.
+  void add(std::int32_t who, const Vec3<double>& r, const Vec3<double>& v, double contact) {
+    contact2_[static_cast<std::size_t>(size_)] = contact * contact;
+    add(who, r, v);
+  }
 
   [[nodiscard]] bool full() const { return size_ == capacity; }
   [[nodiscard]] int size() const { return size_; }
@@ -62,6 +68,16 @@ class ContactBatch {
   /// batch.
   [[gnu::always_inline]] inline void take_earliest(double contact, double& best,
                                                    std::int32_t& who) {
+    earliest<false>(contact, best, who);
+  }
+  /// As take_earliest, each candidate touching at the distance it was added with.
+  [[gnu::always_inline]] inline void take_earliest_each(double& best, std::int32_t& who) {
+    earliest<true>(0.0, best, who);
+  }
+
+ private:
+  template <bool per_candidate>
+  [[gnu::always_inline]] inline void earliest(double contact, double& best, std::int32_t& who) {
     using detail::load, detail::less, detail::max, detail::select, detail::set1, detail::sqrt;
     const auto dot = [](Packet ax, Packet ay, Packet az, Packet bx, Packet by, Packet bz) {
       return (ax * bx + ay * by) + az * bz;
@@ -74,7 +90,7 @@ class ContactBatch {
       rx_[pad] = ry_[pad] = rz_[pad] = 1;
       vx_[pad] = vy_[pad] = vz_[pad] = 0;
     }
-    const Packet contact2 = set1(contact * contact);
+    const Packet common_contact2 = set1(contact * contact);
     const Packet zero = set1(0.0);
     const Packet never = set1(std::numeric_limits<double>::infinity());
     const Packet step = set1(double(lanes));
@@ -88,6 +104,7 @@ class ContactBatch {
       const Packet rx = load(&rx_[u]), ry = load(&ry_[u]), rz = load(&rz_[u]);
       const Packet vx = load(&vx_[u]), vy = load(&vy_[u]), vz = load(&vz_[u]);
       const Packet b = dot(rx, ry, rz, vx, vy, vz);
+      const Packet contact2 = per_candidate ? load(&contact2_[u]) : common_contact2;
       const Packet c = dot(rx, ry, rz, rx, ry, rz) - contact2;
       const Packet a = dot(vx, vy, vz, vx, vy, vz);
       const Packet discriminant = b * b - a * c;
@@ -124,12 +141,12 @@ class ContactBatch {
     size_ = 0;
   }
 
- private:
   // Room for the pad lanes of a full batch.
   using Column = std::array<double, capacity + lanes>;
   int size_ = 0;
   Column rx_{}, ry_{}, rz_{}, vx_{}, vy_{}, vz_{};
   std::array<std::int32_t, capacity> who_{};
+  Column contact2_{};  // per candidate (a mixture's); the pad lanes' never hit, being at rest
 };
 
 }  // namespace granlayer

@@ -89,12 +89,15 @@
 #include "granlayer/neighbor/pairs_within.hpp"
 #include "granlayer/observe/collisional_pressure.hpp"
 #include "granlayer/observe/energy_input.hpp"
+#include "granlayer/store/sphere_kinds.hpp"
 
 namespace granlayer {
 
-/// Hard spheres of unit mass in `G` (Slab or PeriodicBox, double precision), composed from
-/// `Policies` (see HardSpherePolicies): the collision rule (smooth by default; a rough rule
-/// gives them spins, stored only then: collision/rough_hard_sphere.hpp), the neighbour scheme,
+/// Hard spheres in `G` (Slab or PeriodicBox, double precision), composed from `Policies` (see
+/// HardSpherePolicies): the spheres' kinds (all alike, of the geometry's diameter and unit mass;
+/// or a mixture, each with its own diameter and mass: store/sphere_kinds.hpp), the collision
+/// rule (smooth by default; a rough rule gives them spins, stored only then:
+/// collision/rough_hard_sphere.hpp), the neighbour scheme,
 /// forcing, dissipation, an observer told of every velocity change (CollisionalPressure;
 /// NoObserver costs nothing) and the event queue.
 template <Geometry G, class Policies = HardSpherePolicies>
@@ -113,6 +116,10 @@ class EventDrivenEngine {
   using Plates = typename Policies::plates;
   using BodyForce = typename Policies::body_force;
   using Probe = typename Policies::probe;
+  using Sizes = typename Policies::sizes;
+  static_assert(SphereKinds<Sizes>, "EventDrivenEngine: sizes must be EqualSpheres or MixedSpheres");
+  /// Each sphere has its own diameter and mass (kept per sphere only then).
+  static constexpr bool mixed = Sizes::mixed;
   static_assert(ImpulsiveCollision<Collision> &&
                     std::same_as<typename Collision::scalar_type, double>,
                 "EventDrivenEngine: the collision policy must be an ImpulsiveCollision in double "
@@ -173,10 +180,20 @@ class EventDrivenEngine {
     plates_.validate();
     gravity_.validate();
     options_.validate(/*resting_rule=*/curved_plate_times);
-    const Matrix3X<double> start = Checks::wrapped_start(*this, positions, velocities);
     const Index n = positions.cols();
+    ArrayX<double> masses;
+    if constexpr (mixed) {
+      masses = detail::checked_masses(setup.diameters, setup.masses, n, geometry_.diameter);
+    } else {
+      detail::refuse_sizes_of_equal_spheres(setup.diameters, setup.masses);
+    }
+    const Matrix3X<double> start =
+        Checks::wrapped_start(*this, positions, velocities, setup.diameters);
     if constexpr (std::is_same_v<Neighbors, ShellLists>) {
-      neighbors_.setup(geometry_, n, ShellListOptions{.skin = options_.skin});
+      double smallest = 0;
+      if constexpr (mixed) smallest = n > 0 ? setup.diameters.minCoeff() : 0.0;
+      neighbors_.setup(geometry_, n,
+                       ShellListOptions{.skin = options_.skin, .smallest_diameter = smallest});
     } else if constexpr (std::is_same_v<Neighbors, CellCrossing>) {
       // Curved and moving flights along z: cells must span the height (cell_crossing.hpp).
       neighbors_.setup(geometry_, n, CellCrossingOptions{.span_height = curved_plate_times});
@@ -185,7 +202,8 @@ class EventDrivenEngine {
     }
     spheres_.assign(std::size_t(n), Sphere{});
     if constexpr (keeps_sphere_states) states_.assign(std::size_t(n), SphereState{});
-    const Matrix3X<double> start_spins = Checks::start_spins(*this, setup.angular_velocities, n);
+    const Matrix3X<double> start_spins =
+        Checks::start_spins(*this, setup.angular_velocities, setup.diameters, n);
     large_ = is_large(n);
     last_collision_.assign(std::size_t(n), -std::numeric_limits<double>::infinity());
     events_.assign(std::size_t(n), Event{});
@@ -193,6 +211,15 @@ class EventDrivenEngine {
     // space are close in memory and a prediction's neighbours share cache lines. Outputs are
     // returned in the caller's order.
     user_of_slot_ = detail::z_order(start, geometry_.diameter);
+    if constexpr (mixed) {
+      sizes_.radii.resize(std::size_t(n));
+      sizes_.masses.resize(std::size_t(n));
+      for (Index k = 0; k < n; ++k) {
+        const Index i = user_of_slot_[std::size_t(k)];
+        sizes_.radii[std::size_t(k)] = 0.5 * setup.diameters[i];
+        sizes_.masses[std::size_t(k)] = masses[i];
+      }
+    }
     for (Index k = 0; k < n; ++k) {
       const Index i = user_of_slot_[std::size_t(k)];
       sphere(k).r = start.col(i);
@@ -236,7 +263,7 @@ class EventDrivenEngine {
       Vec3<double> squares = Vec3<double>::Zero();
       for (Index i = 0; i < size(); ++i) {
         const Vec3<double> v = velocity_now(i);
-        squares += v.cwiseProduct(v);
+        squares += mass_of(i) * v.cwiseProduct(v);
       }
       observer_.start(time(), squares * (scale() * scale()));
     }
@@ -248,7 +275,7 @@ class EventDrivenEngine {
   }
 
   /// The energy-input probe, its time brought up to now (what the plates put in through each
-  /// plate collision: the sphere's kinetic energy change there, unit mass).
+  /// plate collision: the sphere's kinetic energy change there, in the scene's mass unit).
   [[nodiscard]] Probe& probe()
     requires probing
   {
@@ -384,18 +411,15 @@ class EventDrivenEngine {
     requires spins
   {
     Matrix3X<double> w(3, size());
-    const double per_rim_speed = 2 / geometry_.diameter;
     for (Index k = 0; k < size(); ++k) {
-      w.col(user_of_slot_[std::size_t(k)]) = states_[std::size_t(k)].rim_velocity * per_rim_speed;
+      w.col(user_of_slot_[std::size_t(k)]) = states_[std::size_t(k)].rim_velocity / radius_of(k);
     }
     return w;
   }
-  /// Σ I |ω|²/2 per unit mass: the spheres' rotational energy (0 when the rule does not spin).
+  /// Σ I |ω|²/2: the spheres' rotational energy (0 when the rule does not spin).
   [[nodiscard]] double rotational_energy() const {
     double sum = 0;
-    if constexpr (spins) {
-      for (const SphereState& state : states_) sum += collision_.rotational_energy(state);
-    }
+    for (Index k = 0; k < size(); ++k) sum += rotational_energy_of(k);
     return sum;
   }
   /// Velocities (current: velocities change only at events), in the order they were given.
@@ -405,20 +429,33 @@ class EventDrivenEngine {
     return v;
   }
 
-  /// Σ |v|²/2 (unit mass), summed afresh: O(N). Translation only: see rotational_energy().
+  /// Each sphere's diameter and mass, in the order they were given (the geometry's diameter
+  /// and 1 for spheres all alike).
+  [[nodiscard]] ArrayX<double> diameters() const {
+    ArrayX<double> d(size());
+    for (Index k = 0; k < size(); ++k) d[user_of_slot_[std::size_t(k)]] = 2 * radius_of(k);
+    return d;
+  }
+  [[nodiscard]] ArrayX<double> masses() const {
+    ArrayX<double> m(size());
+    for (Index k = 0; k < size(); ++k) m[user_of_slot_[std::size_t(k)]] = mass_of(k);
+    return m;
+  }
+
+  /// Σ m |v|²/2, summed afresh: O(N). Translation only: see rotational_energy().
   [[nodiscard]] double kinetic_energy() const { return 0.5 * scale() * scale() * squared_speed_sum(); }
-  /// Σ v (unit mass).
+  /// Σ m v.
   [[nodiscard]] Vec3<double> momentum() const {
     Vec3<double> sum = Vec3<double>::Zero();
-    for (Index i = 0; i < size(); ++i) sum += velocity_now(i);
+    for (Index i = 0; i < size(); ++i) sum += mass_of(i) * velocity_now(i);
     return sum * scale();
   }
-  /// Σ g z (unit mass): the gravitational energy, 0 without gravity. Heights are the centres'
-  /// z above the slab's bottom face at rest.
+  /// Σ m g z: the gravitational energy, 0 without gravity. Heights are the centres' z above
+  /// the slab's bottom face at rest.
   [[nodiscard]] double potential_energy() const {
     if constexpr (has_gravity) {
       double sum = 0;
-      for (Index i = 0; i < size(); ++i) sum += position_now(i).z();
+      for (Index i = 0; i < size(); ++i) sum += mass_of(i) * position_now(i).z();
       return gravity_.acceleration * sum;
     } else {
       return 0.0;
@@ -446,7 +483,7 @@ class EventDrivenEngine {
     }
   }
 
-  /// Largest overlap σ − |r_ij| over all pairs now (0 if none), in length units: hard spheres
+  /// Largest overlap (σ_i + σ_j)/2 − |r_ij| over all pairs now (0 if none), in length units: hard spheres
   /// overlap only by rounding, so this checks the state, O(N).
   [[nodiscard]] double largest_overlap() const { return Checks::largest_overlap(*this); }
 
@@ -485,7 +522,7 @@ class EventDrivenEngine {
     archive(geometry_, collision_, options_, forcing_, dissipation_, observer_, random_, queue_,
             spheres_, user_of_slot_, last_collision_, events_, neighbors_, scale_, accounts_,
             clock_, offset_, large_, events_since_rebase_, events_since_check_, counts_,
-            plates_, gravity_, probe_, phase_base_, probe_mark_, states_);
+            plates_, gravity_, probe_, phase_base_, probe_mark_, states_, sizes_);
   }
 
  private:
@@ -501,13 +538,54 @@ class EventDrivenEngine {
     }
   }
   [[nodiscard]] const Sphere& sphere(Index i) const { return spheres_[std::size_t(i)]; }
-  // Rotational energy of the sphere in slot i, per unit mass (0 when the rule does not spin).
+  // Rotational energy of the sphere in slot i (0 when the rule does not spin).
   [[nodiscard]] double rotational_energy_of(Index i) const {
     if constexpr (spins) {
-      return collision_.rotational_energy(states_[std::size_t(i)]);
+      return mass_of(i) * collision_.rotational_energy(states_[std::size_t(i)]);
     } else {
       (void)i;
       return 0.0;
+    }
+  }
+
+  // The radius and mass of the sphere in slot i: constants for spheres all alike.
+  [[nodiscard]] double radius_of(Index i) const {
+    if constexpr (mixed) {
+      return sizes_.radii[std::size_t(i)];
+    } else {
+      (void)i;
+      return 0.5 * geometry_.diameter;
+    }
+  }
+  [[nodiscard]] double mass_of(Index i) const {
+    if constexpr (mixed) {
+      return sizes_.masses[std::size_t(i)];
+    } else {
+      (void)i;
+      return 1.0;
+    }
+  }
+  // The lowest and the highest height of the centre of the sphere in slot i between still
+  // plates: z_min and z_max of the geometry, moved towards the plates by how much smaller than
+  // the geometry's diameter the sphere is.
+  [[nodiscard]] double floor_of(Index i) const
+    requires PlateGeometry<G>
+  {
+    if constexpr (mixed) {
+      return geometry_.z_min() - (0.5 * geometry_.diameter - radius_of(i));
+    } else {
+      (void)i;
+      return geometry_.z_min();
+    }
+  }
+  [[nodiscard]] double ceiling_of(Index i) const
+    requires PlateGeometry<G>
+  {
+    if constexpr (mixed) {
+      return geometry_.z_max() + (0.5 * geometry_.diameter - radius_of(i));
+    } else {
+      (void)i;
+      return geometry_.z_max();
     }
   }
 
@@ -596,9 +674,10 @@ class EventDrivenEngine {
     predict(i);
   }
 
+  // Σ m |v|² in stored units.
   [[nodiscard]] double squared_speed_sum() const {
     double sum = 0;
-    for (Index i = 0; i < size(); ++i) sum += velocity_now(i).squaredNorm();
+    for (Index i = 0; i < size(); ++i) sum += mass_of(i) * velocity_now(i).squaredNorm();
     return sum;
   }
   // Real time of internal absolute time τ, and back (identity without a velocity scale).
@@ -641,6 +720,9 @@ class EventDrivenEngine {
   GRANLAYER_NO_UNIQUE_ADDRESS
   std::conditional_t<keeps_sphere_states, std::vector<SphereState>, NoStates> states_;
   GRANLAYER_NO_UNIQUE_ADDRESS NoSphereState no_state_;
+  // Each sphere's radius and mass, in storage order (mixed only).
+  GRANLAYER_NO_UNIQUE_ADDRESS
+  std::conditional_t<mixed, detail::PerSphereSizes, detail::NoSphereSizes> sizes_;
 
   Neighbors neighbors_;
   ContactBatch batch_, second_batch_;  // scratch of predictions

@@ -19,6 +19,7 @@
 #include "granlayer/forcing/vibrated_plates.hpp"
 #include "granlayer/observe/collisional_pressure.hpp"
 #include "granlayer/observe/energy_input.hpp"
+#include "granlayer/store/sphere_kinds.hpp"
 
 namespace granlayer {
 
@@ -69,6 +70,7 @@ struct HardSpherePolicies {
   using plates = StillPlates<double>;       ///< StillPlates or VibratedPlates (slab only)
   using body_force = NoGravity;             ///< NoGravity or Gravity<double> (slab only)
   using probe = NoEnergyProbe;              ///< NoEnergyProbe, PlateWorkTotals or PlateWorkMap
+  using sizes = EqualSpheres;               ///< EqualSpheres or MixedSpheres (a mixture)
 };
 
 /// What happened in a run so far.
@@ -91,7 +93,8 @@ struct EventCounts {
 };
 
 /// Energy put in by the forcing and taken out by dissipation (inelastic collisions or the
-/// sink) since the last start_measurement(), unit mass. Kept only when the scene has a
+/// sink) since the last start_measurement(), in the scene's mass unit (unit mass for spheres
+/// all alike). Kept only when the scene has a
 /// forcing, moving plates or gravity (keeps_energy_accounts); zero otherwise. The budget:
 /// change of kinetic + potential energy = injected − dissipated + lifted.
 struct EventDrivenEnergyAccounts {
@@ -116,6 +119,10 @@ struct EventDrivenSetup {
   /// 3 × N angular velocities ω (1/time), for a rule whose spheres spin; left empty, they start
   /// without spin.
   Matrix3X<double> angular_velocities{};
+  /// Each sphere's diameter, in (0, geometry.diameter] (a mixture: MixedSpheres only).
+  ArrayX<double> diameters{};
+  /// Each sphere's mass (MixedSpheres only); left empty, d³ (store/sphere_kinds.hpp).
+  ArrayX<double> masses{};
   typename Policies::collision collision{};      ///< The collision rule and its parameters.
   EventDrivenOptions options{};                  ///< TC model, clock rebase, list skin.
   typename Policies::forcing forcing{};          ///< The energy input (NoForcing: none).

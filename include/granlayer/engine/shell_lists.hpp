@@ -38,6 +38,10 @@ struct ShellListOptions {
   /// Skin δ in units of the diameter, (0, 1]: how far a sphere may move from its list centre
   /// before its list is rebuilt. Larger: fewer rebuilds, longer lists.
   double skin = 0.3;
+  /// The smallest sphere's diameter, in length units, (0, the geometry's diameter]; 0 (the
+  /// default) takes the geometry's. In a mixture the geometry's diameter is the largest, which
+  /// sets the list range, and the smallest bounds how many spheres a shell can hold.
+  double smallest_diameter = 0;
 };
 
 /// Shell neighbour lists with shell-exit events, for the event-driven engine.
@@ -53,6 +57,8 @@ class ShellLists {
   template <Geometry G>
   void setup(const G& geometry, Index n, ShellListOptions options = {}) {
     require_in_range("skin", options.skin, 1e-6, 1.0, "(0, 1] diameters");
+    require_in_range("smallest_diameter", options.smallest_diameter, 0.0,
+                     double(geometry.diameter), "[0, the geometry's diameter] (0: the same)");
     require_in_range<Index>("n", n, 0, most_spheres, "[0, 2^27] spheres with neighbour lists");
     planar_ = !G::periodic[2];
     periodic_ = G::periodic;
@@ -78,11 +84,14 @@ class ShellLists {
     // The most list partners a sphere can have: spheres whose centres lie within range_ of a
     // point, at the geometry's close packing (areal density in the slab, volume density in
     // bulk), plus a margin for the edge of so small a region.
-    const double sigma_units = planar_ ? diameter_ * diameter_ : diameter_ * diameter_ * diameter_;
-    const double most_dense =
-        planar_ ? slab_close_packing(double(lengths_[2]) / diameter_).density *
-                      (double(lengths_[2]) / diameter_)
-                : bulk_close_packing_density;
+    const double smallest = options.smallest_diameter > 0 ? options.smallest_diameter : diameter_;
+    const double sigma_units = planar_ ? smallest * smallest : smallest * smallest * smallest;
+    // Beyond ten small diameters the slab's table ends; the bulk's packing with a layer added
+    // for the plates bounds it there.
+    const double gap = double(lengths_[2]) / smallest;
+    const double most_dense = !planar_     ? bulk_close_packing_density
+                              : gap <= 10 ? slab_close_packing(gap).density * gap
+                                          : bulk_close_packing_density * (gap + 1);
     const double area_or_volume = planar_ ? std::numbers::pi * range_ * range_
                                           : 4.0 / 3.0 * std::numbers::pi * range_ * range_ * range_;
     capacity_ = static_cast<int>(std::ceil(area_or_volume * most_dense / sigma_units)) + 8;

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// The paper's hot wall: a sphere that hits a plate gets a random kick in the x–y plane; the
-/// kick is remembered, and the next sphere to hit a plate gets the opposite one.
+/// kick is remembered, and the next sphere to hit a plate gets the opposite one (the opposite
+/// impulse, in a mixture).
 ///
 /// Collisions conserve momentum and the plates act along z only, so the in-plane momentum is
 /// its initial value plus the kick still owed: exactly zero or one kick away from it, never
@@ -42,18 +43,19 @@ class HotWall {
   template <class Context>
   void after_wall_collision(Context& ctx, Index i, int) {
     if (owed_) {
-      ctx.kick(i, pending_);
+      ctx.kick(i, pending_ / mass_of(ctx, i));
       owed_ = false;
       return;
     }
     const Vec3<double> dv(kick_ * ctx.random().normal(), kick_ * ctx.random().normal(), 0);
     ctx.kick(i, dv);
-    pending_ = -dv;
+    pending_ = -dv * mass_of(ctx, i);
     owed_ = true;
   }
 
   [[nodiscard]] double kick() const { return kick_; }
-  /// The kick the next plate collision will give (zero if none is owed).
+  /// The impulse the next plate collision will give (zero if none is owed): the opposite of
+  /// the last kick's, m Δv, so that a mixture's momentum is conserved too.
   [[nodiscard]] Vec3<double> owed_kick() const { return owed_ ? pending_ : Vec3<double>::Zero(); }
 
  public:
@@ -64,6 +66,15 @@ class HotWall {
   }
 
  private:
+  template <class Context>
+  static double mass_of(const Context& ctx, Index i) {
+    if constexpr (requires { ctx.mass(i); }) {
+      return ctx.mass(i);
+    } else {
+      return 1.0;
+    }
+  }
+
   double kick_;
   bool owed_ = false;
   Vec3<double> pending_ = Vec3<double>::Zero();

@@ -79,8 +79,16 @@ class PairKicking {
     Random& random = ctx.random();
     const Vec3<double> dv(options_.kick * random.normal(), options_.kick * random.normal(),
                           options_.kick * random.normal());
-    ctx.kick(a, dv);
-    ctx.kick(b, -dv);
+    if constexpr (requires { ctx.mass(a); }) {
+      // Unequal masses share one impulse, so momentum stays conserved: each sphere takes the
+      // share of dv an equal pair would, 2μ/m (1 for equal masses).
+      const double total = ctx.mass(a) + ctx.mass(b);
+      ctx.kick(a, dv * (2 * ctx.mass(b) / total));
+      ctx.kick(b, -dv * (2 * ctx.mass(a) / total));
+    } else {
+      ctx.kick(a, dv);
+      ctx.kick(b, -dv);
+    }
   }
 
   /// A uniformly random sphere other than i and j (−1: no sphere; there must be one left).

@@ -24,14 +24,14 @@ namespace granlayer {
 struct NoObserver {
   static constexpr bool active = false;
   void start(double, const Vec3<double>&) {}
-  void velocity_changed(double, const Vec3<double>&, const Vec3<double>&) {}
+  void velocity_changed(double, double, const Vec3<double>&, const Vec3<double>&) {}
   void pair_collided(const Vec3<double>&, const Vec3<double>&) {}
   void plate_collided(int, double) {}
   void velocities_scaled(double, double) {}
 };
 
-/// Time-averaged pressure tensor (diagonal) and plate pressure, in units of m (velocity)² /
-/// length³ with unit mass.
+/// Time-averaged pressure tensor (diagonal) and plate pressure, in units of mass (velocity)² /
+/// length³, with the scene's mass unit (unit mass for spheres all alike).
 struct PressureReading {
   Vec3<double> tensor = Vec3<double>::Zero();  ///< (P_xx, P_yy, P_zz), volume L_x L_y H
   double lateral = 0;                          ///< (P_xx + P_yy) / 2
@@ -42,12 +42,12 @@ struct PressureReading {
 };
 
 /// Accumulates the collisional virial, the kinetic integral and the plate impulses of an
-/// event-driven run of unit-mass spheres. Read with `reading(...)`; `start` restarts.
+/// event-driven run. Read with `reading(...)`; `start` restarts.
 class CollisionalPressure {
  public:
   static constexpr bool active = true;
 
-  /// Begins a span at `time` with Σ v_a² = `squared_speeds` (per axis).
+  /// Begins a span at `time` with Σ m v_a² = `squared_speeds` (per axis).
   void start(double time, const Vec3<double>& squared_speeds) {
     start_time_ = last_time_ = time;
     squared_speeds_ = squared_speeds;
@@ -56,10 +56,11 @@ class CollisionalPressure {
     plate_impulse_ = 0;
   }
 
-  /// A sphere's velocity changed from `before` to `after` at `time`.
-  void velocity_changed(double time, const Vec3<double>& before, const Vec3<double>& after) {
+  /// The velocity of a sphere of mass `mass` changed from `before` to `after` at `time`.
+  void velocity_changed(double time, double mass, const Vec3<double>& before,
+                        const Vec3<double>& after) {
     advance_to(time);
-    squared_speeds_ += after.cwiseProduct(after) - before.cwiseProduct(before);
+    squared_speeds_ += mass * (after.cwiseProduct(after) - before.cwiseProduct(before));
   }
 
   /// Every velocity was multiplied by `factor` at `time` (a global energy sink).
@@ -68,12 +69,13 @@ class CollisionalPressure {
     squared_speeds_ *= factor * factor;
   }
 
-  /// Two spheres at contact separation `r_ij` = r_i − r_j; sphere i got `dv_i` (unit mass).
-  void pair_collided(const Vec3<double>& r_ij, const Vec3<double>& dv_i) {
-    virial_ += r_ij.cwiseProduct(dv_i);
+  /// Two spheres at contact separation `r_ij` = r_i − r_j (in a mixture |r_ij| = σ_ij, the
+  /// pair's own contact distance); sphere i got the impulse `dp_i` = m_i Δv_i.
+  void pair_collided(const Vec3<double>& r_ij, const Vec3<double>& dp_i) {
+    virial_ += r_ij.cwiseProduct(dp_i);
   }
 
-  /// A plate received the normal impulse |Δp_z| = `impulse`.
+  /// A plate received the normal impulse |Δp_z| = `impulse` (m Δv_z of the sphere).
   void plate_collided(int, double impulse) { plate_impulse_ += std::abs(impulse); }
 
   /// The averages from the span's start to `time`, for a box of sides `lengths` (the last being

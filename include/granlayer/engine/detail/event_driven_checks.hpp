@@ -23,9 +23,11 @@ struct EventDrivenChecks {
   using G = typename E::Geometry;
 
   // The starting positions folded into the box; ParameterError for velocities of another size,
-  // and for a sphere outside the box or with a non-finite position or velocity.
+  // and for a sphere outside the box (between the plates at its own diameter, in a mixture:
+  // `diameters`, checked before) or with a non-finite position or velocity.
   static Matrix3X<double> wrapped_start(const E& e, const Matrix3X<double>& positions,
-                                        const Matrix3X<double>& velocities) {
+                                        const Matrix3X<double>& velocities,
+                                        const ArrayX<double>& diameters) {
     if (velocities.cols() != positions.cols()) {
       throw ParameterError("velocities", "granlayer: 'velocities' has " +
                                              std::to_string(velocities.cols()) +
@@ -36,7 +38,13 @@ struct EventDrivenChecks {
     Matrix3X<double> start(3, n);
     for (Index i = 0; i < n; ++i) {
       start.col(i) = e.geometry_.wrap(positions.col(i).eval());
-      if (!e.geometry_.contains_center(start.col(i)) || !start.col(i).allFinite() ||
+      bool inside = e.geometry_.contains_center(start.col(i));
+      if constexpr (E::mixed && PlateGeometry<G>) {
+        const double inset = 0.5 * (e.geometry_.diameter - diameters[i]);
+        inside = start(2, i) >= e.geometry_.z_min() - inset &&
+                 start(2, i) <= e.geometry_.z_max() + inset;
+      }
+      if (!inside || !start.col(i).allFinite() ||
           !velocities.col(i).allFinite()) {
         throw ParameterError("positions", "granlayer: sphere " + std::to_string(i) +
                                               " starts outside the box or with a non-finite "
@@ -46,11 +54,11 @@ struct EventDrivenChecks {
     return start;
   }
 
-  // The starting rim velocities (σ/2) ω, 3 × n, from the set-up's angular velocities (none
-  // given: no spin). ParameterError for spins given to a rule that keeps none, of another
-  // size, or not finite.
+  // The starting rim velocities (σ_i/2) ω, 3 × n, from the set-up's angular velocities (none
+  // given: no spin; `diameters`: a mixture's). ParameterError for spins given to a rule that
+  // keeps none, of another size, or not finite.
   static Matrix3X<double> start_spins(const E& e, const Matrix3X<double>& angular_velocities,
-                                      Index n) {
+                                      const ArrayX<double>& diameters, Index n) {
     if (angular_velocities.size() == 0) return Matrix3X<double>::Zero(3, n);
     if (!E::spins) {
       throw ParameterError("angular_velocities",
@@ -63,7 +71,12 @@ struct EventDrivenChecks {
                            "sphere (" + std::to_string(n) + "); it has " +
                                std::to_string(angular_velocities.cols()));
     }
-    return angular_velocities * (0.5 * e.geometry_.diameter);
+    if constexpr (E::mixed) {
+      return angular_velocities * (0.5 * diameters.matrix()).asDiagonal();
+    } else {
+      (void)diameters;
+      return angular_velocities * (0.5 * e.geometry_.diameter);
+    }
   }
 
   // Overlapping spheres have no hard-sphere dynamics: refuse them rather than run garbage.
@@ -82,10 +95,18 @@ struct EventDrivenChecks {
     CellGrid<double> grid(e.geometry_, e.geometry_.diameter);
     grid.rebuild(p);
     double worst = 0;
-    for_each_pair_within(grid, e.geometry_, p, e.geometry_.diameter,
-                         [&](Index, Index, const Vec3<double>&, double r2) {
-                           worst = std::max(worst, e.geometry_.diameter - std::sqrt(r2));
-                         });
+    if constexpr (E::mixed) {
+      const ArrayX<double> d = e.diameters();
+      for_each_pair_within(grid, e.geometry_, p, e.geometry_.diameter,
+                           [&](Index i, Index j, const Vec3<double>&, double r2) {
+                             worst = std::max(worst, 0.5 * (d[i] + d[j]) - std::sqrt(r2));
+                           });
+    } else {
+      for_each_pair_within(grid, e.geometry_, p, e.geometry_.diameter,
+                           [&](Index, Index, const Vec3<double>&, double r2) {
+                             worst = std::max(worst, e.geometry_.diameter - std::sqrt(r2));
+                           });
+    }
     return worst;
   }
 
@@ -95,8 +116,8 @@ struct EventDrivenChecks {
       const Vec3<double> p = e.position_now(i);
       if constexpr (PlateGeometry<G>) {
         const double offset = e.plate_offset();
-        if (p.z() < e.geometry_.z_min() + offset - tolerance ||
-            p.z() > e.geometry_.z_max() + offset + tolerance) {
+        if (p.z() < e.floor_of(i) + offset - tolerance ||
+            p.z() > e.ceiling_of(i) + offset + tolerance) {
           fail("sphere " + std::to_string(e.user_of_slot_[std::size_t(i)]) +
                " is outside the plates");
         }
@@ -119,6 +140,13 @@ struct EventDrivenChecks {
     bool fits = e.user_of_slot_.size() == n && e.last_collision_.size() == n &&
                 e.events_.size() == n;
     if constexpr (E::keeps_sphere_states) fits = fits && e.states_.size() == n;
+    if constexpr (E::mixed) {
+      fits = fits && e.sizes_.radii.size() == n && e.sizes_.masses.size() == n;
+      for (std::size_t k = 0; fits && k < n; ++k) {
+        const double r = e.sizes_.radii[k], m = e.sizes_.masses[k];
+        fits = r > 0 && r <= 0.5 * e.geometry_.diameter && m > 0 && std::isfinite(m);
+      }
+    }
     for (std::size_t k = 0; fits && k < n; ++k) {
       const Index i = e.user_of_slot_[k];
       fits = i >= 0 && std::size_t(i) < n && !seen[std::size_t(i)];

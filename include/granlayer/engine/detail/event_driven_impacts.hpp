@@ -59,14 +59,16 @@ struct EventDrivenImpacts {
         .velocity_scale = f,
         .first = e.user_of_slot_[std::size_t(i)],
         .second = e.user_of_slot_[std::size_t(j)],
+        .first_mass = e.mass_of(i),
+        .second_mass = e.mass_of(j),
         .elastic = Dissipation::elastic_collisions || tc_elastic,
         .first_state = e.state_of(i),
         .second_state = e.state_of(j)});
     if constexpr (Observer::active) {
       const double now = e.time();
-      e.observer_.velocity_changed(now, a.v * f, (a.v + change.first) * f);
-      e.observer_.velocity_changed(now, b.v * f, (b.v + change.second) * f);
-      e.observer_.pair_collided(rij, change.first * f);
+      e.observer_.velocity_changed(now, e.mass_of(i), a.v * f, (a.v + change.first) * f);
+      e.observer_.velocity_changed(now, e.mass_of(j), b.v * f, (b.v + change.second) * f);
+      e.observer_.pair_collided(rij, change.first * (f * e.mass_of(i)));
     }
     if constexpr (E::keeps_energy_accounts) e.accounts_.dissipated += f * f * change.lost;
     a.v += change.first;
@@ -116,7 +118,7 @@ struct EventDrivenImpacts {
     }
     double g = 0;
     if constexpr (E::has_gravity) g = e.gravity_.acceleration;
-    s.r.z() = (plate == 0 ? e.geometry_.z_min() : e.geometry_.z_max()) + offset;
+    s.r.z() = (plate == 0 ? e.floor_of(i) : e.ceiling_of(i)) + offset;
     const double normal = plate == 0 ? 1.0 : -1.0;
     const Vec3<double> before = s.v;
     const double spin_before = e.rotational_energy_of(i);
@@ -139,9 +141,10 @@ struct EventDrivenImpacts {
     s.v.y() += change.velocity.y();
     s.v.z() = plate_speed + normal * rebound;
     // Kinetic energy change = plate's work on the moving plate − loss in its frame + lift.
-    e.accounts_.injected += plate_speed * (s.v.z() - before.z());
-    e.accounts_.dissipated += change.lost;
-    e.accounts_.lifted += 0.5 * (rebound * rebound - restituted * restituted);
+    const double m = e.mass_of(i);
+    e.accounts_.injected += m * (plate_speed * (s.v.z() - before.z()));
+    e.accounts_.dissipated += m * change.lost;
+    e.accounts_.lifted += m * (0.5 * (rebound * rebound - restituted * restituted));
     // A lifted sphere's hop already keeps it off the plate for about tc: its landing is not
     // made elastic by the TC model, so a resting sphere feels the plate's friction at every
     // hop (the hop lasts tc to rounding, which would otherwise make most of them elastic).
@@ -155,13 +158,15 @@ struct EventDrivenImpacts {
     e.bring_to_now(i);
     // Put the centre exactly at the contact height: rounding cannot then carry it outside.
     Sphere& s = e.sphere(i);
-    s.r.z() = plate == 0 ? e.geometry_.z_min() : e.geometry_.z_max();
+    s.r.z() = plate == 0 ? e.floor_of(i) : e.ceiling_of(i);
     const Vec3<double> before = s.v;
     const double spin_before = e.rotational_energy_of(i);
     const double f = e.scale();
     const PlateChange<double> change = ask_rule_at_plate(e, i, plate, before, f, 0.0);
     s.v += change.velocity;
-    if constexpr (E::keeps_energy_accounts) e.accounts_.dissipated += f * f * change.lost;
+    if constexpr (E::keeps_energy_accounts) {
+      e.accounts_.dissipated += e.mass_of(i) * (f * f * change.lost);
+    }
     finish_plate_collision(e, i, plate, before, e.rotational_energy_of(i) - spin_before,
                            /*opens_tc_window=*/true);
   }
@@ -198,12 +203,13 @@ struct EventDrivenImpacts {
     if (opens_tc_window) e.last_collision_[std::size_t(i)] = e.clock_;
     const double f = e.scale();
     if constexpr (Observer::active) {
-      e.observer_.velocity_changed(e.time(), before * f, s.v * f);
-      e.observer_.plate_collided(plate, (s.v.z() - before.z()) * f);
+      e.observer_.velocity_changed(e.time(), e.mass_of(i), before * f, s.v * f);
+      e.observer_.plate_collided(plate, e.mass_of(i) * ((s.v.z() - before.z()) * f));
     }
     if constexpr (E::probing) {
       e.probe_.add_plate_work(
-          s.r, plate, 0.5 * f * f * (s.v.squaredNorm() - before.squaredNorm()) + spin_gain);
+          s.r, plate,
+          e.mass_of(i) * (0.5 * f * f * (s.v.squaredNorm() - before.squaredNorm())) + spin_gain);
     }
     ++s.counter;
     s.last_partner = -1;
@@ -224,8 +230,10 @@ struct EventDrivenImpacts {
     const double f = e.scale();
     const Vec3<double> dv = dv_real / f;  // in stored units
     const Vec3<double> after = s.v + dv;
-    if constexpr (Observer::active) e.observer_.velocity_changed(e.time(), s.v * f, after * f);
-    const double squares_added = after.squaredNorm() - s.v.squaredNorm();
+    if constexpr (Observer::active) {
+      e.observer_.velocity_changed(e.time(), e.mass_of(i), s.v * f, after * f);
+    }
+    const double squares_added = e.mass_of(i) * (after.squaredNorm() - s.v.squaredNorm());
     if constexpr (E::keeps_energy_accounts) e.accounts_.injected += 0.5 * f * f * squares_added;
     if constexpr (E::has_velocity_scale) e.scale_.squares += squares_added;
     s.v = after;

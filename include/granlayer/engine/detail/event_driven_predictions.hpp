@@ -36,7 +36,7 @@ struct EventDrivenPredictions {
   // Finds sphere i's earliest event from now and schedules it. i must be at the current time.
   static void predict(E& e, Index i) {
     Prediction p = gather_candidates(e, i, e.batch_);
-    e.batch_.take_earliest(e.geometry_.diameter, p.best, p.partner);
+    take_earliest(e, e.batch_, p);
     schedule_prediction(e, p);
   }
 
@@ -45,8 +45,8 @@ struct EventDrivenPredictions {
   static void predict_pair(E& e, Index i, Index j) {
     Prediction p = gather_candidates(e, i, e.batch_);
     Prediction q = gather_candidates(e, j, e.second_batch_);
-    e.batch_.take_earliest(e.geometry_.diameter, p.best, p.partner);
-    e.second_batch_.take_earliest(e.geometry_.diameter, q.best, q.partner);
+    take_earliest(e, e.batch_, p);
+    take_earliest(e, e.second_batch_, q);
     schedule_prediction(e, p);
     schedule_prediction(e, q);
   }
@@ -60,15 +60,18 @@ struct EventDrivenPredictions {
     const Vec3<double>& vi = p.v;
     if constexpr (PlateGeometry<G> && !E::curved_plate_times) {
       int plate = -1;
-      const double t = free_flight::plate_collision_time(ri.z(), vi.z(), e.geometry_.z_min(),
-                                                         e.geometry_.z_max(), plate);
+      const double t = free_flight::plate_collision_time(ri.z(), vi.z(), e.floor_of(i),
+                                                         e.ceiling_of(i), plate);
       if (t < p.best) {
         p.best = t;
         p.event = {EventKind::plate, plate, 0};
       }
     }
-    const double contact = e.geometry_.diameter;
-    const double touching2 = contact * contact * (1 + 2e-9);  // within 1e-9 σ of contact
+    // Spheres all alike touch at one distance, taken into locals before the loop: the batch's
+    // stores could otherwise, for all the compiler knows, change the geometry's diameter.
+    const double radius = e.radius_of(i);
+    const double common_contact = e.geometry_.diameter;
+    const double common_touching2 = common_contact * common_contact * (1 + 2e-9);
     const std::int32_t excluded = e.sphere(i).last_partner;
     e.neighbors_.for_each_candidate(i, [&](std::int32_t j, const Vec3<double>& shift) {
       const Sphere& other = e.spheres_[std::size_t(j)];
@@ -81,13 +84,32 @@ struct EventDrivenPredictions {
       }
       // The last partner, if it has not changed course either and still touches i, is entered
       // at rest relative to i: such a pair never collides (see the file comment).
+      const double contact = E::mixed ? radius + e.radius_of(j) : common_contact;
+      // Within 1e-9 σ of contact.
+      const double touching2 = E::mixed ? contact * contact * (1 + 2e-9) : common_touching2;
       const Vec3<double> rij = ri - rj;
       const bool skip = j == excluded && other.last_partner == std::int32_t(i) &&
                         rij.squaredNorm() < touching2;
-      batch.add(j, rij, skip ? Vec3<double>::Zero().eval() : (vi - vj).eval());
-      if (batch.full()) batch.take_earliest(contact, p.best, p.partner);
+      const Vec3<double> vij = skip ? Vec3<double>::Zero().eval() : (vi - vj).eval();
+      if constexpr (E::mixed) {
+        batch.add(j, rij, vij, contact);
+      } else {
+        batch.add(j, rij, vij);
+      }
+      if (batch.full()) take_earliest(e, batch, p);
     });
     return p;
+  }
+
+  // The earliest contact of the candidates in `batch` into p (emptying it): at the geometry's
+  // diameter for spheres all alike, at each pair's own distance in a mixture.
+  [[gnu::always_inline]] static inline void take_earliest(const E& e, ContactBatch& batch,
+                                                          Prediction& p) {
+    if constexpr (E::mixed) {
+      batch.take_earliest_each(p.best, p.partner);
+    } else {
+      batch.take_earliest(e.geometry_.diameter, p.best, p.partner);
+    }
   }
 
   // The second half: the region exit and moving-plate times, then the event into the queue.
@@ -109,7 +131,7 @@ struct EventDrivenPredictions {
     if constexpr (E::curved_plate_times) {
       // Last, so that the root search can stop at the earliest other event.
       int plate = -1;
-      const double t = curved_plate_time(e, p.r.z(), p.v.z(), best, plate);
+      const double t = curved_plate_time(e, i, p.r.z(), p.v.z(), best, plate);
       if (t < best) {
         best = t;
         event = {EventKind::plate, plate, 0};
@@ -123,11 +145,14 @@ struct EventDrivenPredictions {
     }
   }
 
-  // The earliest plate contact of a sphere at height z moving at vz now, before `horizon`, or
+  // The earliest plate contact of sphere i at height z moving at vz now, before `horizon`, or
   // `never`; `plate` is set to 0 (bottom) or 1 (lid).
-  static double curved_plate_time(const E& e, double z, double vz, double horizon, int& plate)
+  static double curved_plate_time(const E& e, Index i, double z, double vz, double horizon,
+                                  int& plate)
     requires E::curved_plate_times
   {
+    const double floor = e.floor_of(i);
+    const double ceiling = e.ceiling_of(i);
     plate_contact::GapFunction bottom, lid;
     double g = 0;
     if constexpr (E::has_gravity) g = e.gravity_.acceleration;
@@ -143,10 +168,10 @@ struct EventDrivenPredictions {
       bottom.phase = lid.phase = phase;
     }
     // Bottom: f = z(t) − z_min − z_b(t); lid: f = z_max + z_b(t) − z(t).
-    bottom.c0 = z - e.geometry_.z_min() - offset;
+    bottom.c0 = z - floor - offset;
     bottom.c1 = vz;
     bottom.c2 = -g;
-    lid.c0 = e.geometry_.z_max() + offset - z;
+    lid.c0 = ceiling + offset - z;
     lid.c1 = -vz;
     lid.c2 = g;
     const double to_bottom =

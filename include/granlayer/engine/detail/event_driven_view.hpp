@@ -21,6 +21,8 @@ class EventDrivenView {
   [[nodiscard]] Vec3<double> velocity(Index i) const {
     return engine_.velocity_now(i) * engine_.scale();
   }
+  /// m_i, in the scene's mass unit (1 for spheres all alike).
+  [[nodiscard]] double mass(Index i) const { return engine_.mass_of(i); }
   /// v_i += dv; only i's events are re-predicted.
   void kick(Index i, const Vec3<double>& dv) { engine_.kick(i, dv); }
   Random& random() { return engine_.random_; }
@@ -31,7 +33,7 @@ class EventDrivenView {
     engine_.neighbors_.for_each_candidate(
         i, [&](std::int32_t j, const Vec3<double>&) { f(Index{j}); });
   }
-  /// Σ |v|²/2: O(1) with a velocity scale (a running sum), O(N) otherwise.
+  /// Σ m |v|²/2: O(1) with a velocity scale (a running sum), O(N) otherwise.
   [[nodiscard]] double kinetic_energy() const {
     if constexpr (Engine::has_velocity_scale) {
       const auto& scale = engine_.scale_;
