@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <type_traits>
 #include <utility>
 
@@ -19,6 +20,7 @@
 #include "granlayer/forcing/make_forcing.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
 #include "granlayer/geometry/density.hpp"
+#include "granlayer/init/compressed_placement.hpp"
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/velocities.hpp"
 #include "granlayer/observe/collisional_pressure.hpp"
@@ -127,8 +129,39 @@ void BM_EventDriven_Forcing(benchmark::State& state) {
   run<Policies>(state, 2048, 0.75);
 }
 
+// A 50:50 binary slab (H = 1.75 small diameters) at the packing fraction of the paper's
+// ρ = 0.75, η = 0.3927, diameter ratio state.range(0)/100 (100: one size stored per sphere, the
+// cost of storage alone): its cost is read as a ratio to Lists at ρ = 0.75. Started by
+// compression (init/compressed_placement.hpp) and melted for 20 collisions per sphere.
+struct MixedLists : Lists {
+  using sizes = MixedSpheres;
+};
+
+void BM_EventDriven_Mixture(benchmark::State& state) {
+  const Index n = 2048;
+  const double ratio = double(state.range(0)) / 100;
+  ArrayX<double> d(n);
+  for (Index i = 0; i < n; ++i) d[i] = i % 2 == 0 ? 1.0 : ratio;
+  const double eta = 0.75 * std::numbers::pi / 6;
+  const double height = 1.75;
+  const double side = std::sqrt(std::numbers::pi / 6 * d.cube().sum() / (eta * height));
+  const Slab<> slab{.lx = side, .ly = side, .height = height, .diameter = ratio};
+  Random random(2048);
+  const CompressedPlacement start = compressed_placement(slab, d, random);
+  Matrix3X<double> v(3, n);
+  thermal_velocities(v, 1.0, random);
+  using Engine = EventDrivenEngine<Slab<>, MixedLists>;
+  auto engine = std::make_unique<Engine>(Engine::Setup{
+      .geometry = slab, .positions = start.positions, .velocities = v, .diameters = d});
+  engine->run_collisions(20 * n);
+  const std::int64_t before = engine->counts().collisions;
+  for (auto _ : state) engine->run_collisions(n);
+  state.SetItemsProcessed(engine->counts().collisions - before);
+}
+
 }  // namespace
 
+BENCHMARK(BM_EventDriven_Mixture)->Arg(100)->Arg(110)->Arg(140)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_Observer, Lists)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_Observer, ListsMeasured)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_EventDriven_Forcing, Lists)->Unit(benchmark::kMillisecond);
