@@ -396,6 +396,32 @@ add_test(NAME runner.scene.hard_round_trip
     "-DFLAGS=--l;12;--density;0.7;--e;0.95;--e-wall;0.9;--forcing;global-kick;--kick;0.05;--neighbors;cells;--seed;7;--collisions;20000"
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scene_round_trip_hard
     -P ${CMAKE_CURRENT_SOURCE_DIR}/scene_round_trip.cmake)
+# A mixture: species, fractions, masses and the packing fraction make the round trip.
+add_test(NAME runner.scene.hard_mixture_round_trip
+  COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
+    "-DFLAGS=--n;300;--packing-fraction;0.33;--diameters;1,1.3;--fractions;0.3,0.7;--masses;1,3;--e;0.9;--forcing;global-kick;--seed;4;--collisions;20000"
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scene_round_trip_hard_mixture
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/scene_round_trip.cmake)
+add_test(NAME runner.scene.hard_polydisperse_round_trip
+  COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>
+    "-DFLAGS=--l;14;--packing-fraction;0.35;--polydispersity;0.08;--size-distribution;normal;--beta;0.3;--e;0.9;--forcing;local-kick;--seed;4;--collisions;20000"
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scene_round_trip_hard_polydisperse
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/scene_round_trip.cmake)
+set_tests_properties(runner.scene.hard_mixture_round_trip runner.scene.hard_polydisperse_round_trip
+  PROPERTIES LABELS runner)
+# A mixture's run reports its packing fraction and its species, each with its own temperature.
+add_test(NAME runner.hard.mixture_species
+  COMMAND granlayer-hard --n 400 --packing-fraction 0.3 --diameters 1,1.4 --fractions 0.25,0.75
+    --e 0.9 --forcing global-kick --collisions 20000 --json)
+set_tests_properties(runner.hard.mixture_species PROPERTIES LABELS runner PASS_REGULAR_EXPRESSION
+  "\"pressure_normal_virial\": null.*\"packing_fraction\": 0\\.3, \"polydispersity\": null, \"size_distribution\": null, \"species\": \\[{\"diameter\": 1, \"mass\": 1, \"count\": 100, \"temperature\": [0-9.e-]+, [^]]*{\"diameter\": 1\\.4, \"mass\": 2\\.744, \"count\": 300, ")
+# Checkpoints of a mixture resume to the run in one piece.
+add_test(NAME runner.hard.mixture_checkpoint_resume
+  COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard> -DKIND=hard
+    "-DSCENE_FLAGS=--diameters 1,0.9 --fractions 0.5,0.5"
+    -DOTHER_RUNNER=$<TARGET_FILE:granlayer-soft> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/checkpoint_hard_mixture
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_checks.cmake)
+set_tests_properties(runner.hard.mixture_checkpoint_resume PROPERTIES LABELS runner)
 # Rough spheres: the tangential restitutions, the frictions and the inertia make the round trip.
 add_test(NAME runner.scene.hard_rough_round_trip
   COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard>

@@ -95,6 +95,26 @@ refusal(hard_density_text HARD "--density: 'dense' is not a number" ${h} --densi
 refusal(hard_density_missing HARD "give --density" ${h})
 refusal(hard_density_nan_in_scene HARD "--density: value nan is outside \\(0, inf\\)"
   --scene "${inputs}/hard_nan.toml" --json --checkpoint c.ckpt)
+# Mixtures: contradictory or impossible sizes, before anything is written (the compression's
+# refusal too, though it comes from the start itself).
+set(hm ${h} --diameters 1,1.4)
+refusal(hard_mixture_fractions_sum HARD "parameter 'fractions' sums to 1\\.1" ${hm} --fractions 0.6,0.5 --density 0.4)
+refusal(hard_mixture_fractions_count HARD "--fractions has 1 values; it needs one per --diameters value \\(2\\)"
+  ${hm} --fractions 1 --density 0.4)
+refusal(hard_mixture_wider_than_gap HARD "the largest diameter, 1\\.8 [^\n]*does not fit the gap --height 1\\.75"
+  ${h} --diameters 1,1.8 --fractions 0.5,0.5 --density 0.4)
+refusal(hard_mixture_fractions_alone HARD "--fractions describes a mixture" ${hd} --fractions 0.5,0.5)
+refusal(hard_mixture_both_spreads HARD "give --diameters with --fractions \\(species\\) or --polydispersity"
+  ${hm} --fractions 0.5,0.5 --polydispersity 0.1 --density 0.4)
+refusal(hard_mixture_density_and_packing HARD "give --density or --packing-fraction, not both"
+  ${hm} --fractions 0.5,0.5 --density 0.4 --packing-fraction 0.3)
+refusal(hard_mixture_vibrated HARD "--forcing vibrated takes spheres of one size"
+  ${hm} --fractions 0.5,0.5 --density 0.4 --forcing vibrated --e 0.9)
+refusal(hard_mixture_cells HARD "mixtures run with --neighbors list" ${hm} --fractions 0.5,0.5 --density 0.4 --neighbors cells)
+refusal(hard_mixture_jammed HARD "parameter 'packing_fraction'|compression stalled at packing fraction 0\\.[0-9]+ on its way to the 0\\.7"
+  ${h} --diameters 1,1.2 --fractions 0.5,0.5 --packing-fraction 0.7)
+refusal(hard_polydisperse_masses HARD "--masses are per species" ${h} --polydispersity 0.1 --masses 1 --density 0.7)
+refusal(hard_polydispersity_range HARD "parameter 'polydispersity' = 0\\.45 is out of range; allowed: \\[0, 0\\.43\\) for a normal" ${h} --polydispersity 0.45 --size-distribution normal --density 0.7)
 refusal(hard_no_size HARD "give --n or --l" --density 0.7 --json)
 refusal(hard_n_and_l HARD "--n excludes --l|--l excludes --n" ${hd} --l 20)
 refusal(hard_n_zero HARD "--n: value 0 is outside \\[1, 1e8\\]" --n 0 --density 0.7 --json)

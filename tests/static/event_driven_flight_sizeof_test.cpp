@@ -102,7 +102,7 @@ struct Mixture : HardSpherePolicies {
 };
 }  // namespace
 
-TEST_CASE("spheres all alike store no diameter or mass; a mixture stores two arrays",
+TEST_CASE("spheres all alike store no diameter or mass, a mixture stores two arrays",
           "[static][sizeof][mixture]") {
   STATIC_REQUIRE(std::is_empty_v<detail::NoSphereSizes>);
   STATIC_REQUIRE_FALSE(Plain::mixed);

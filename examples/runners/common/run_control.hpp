@@ -31,6 +31,9 @@ struct RunControl {
   // With --resume: checks the stored scene's values as the command line's would be (throws);
   // empty: not checked (a program without flags).
   std::function<void(const StoredValues&)> check_stored_scene;
+  // Called once the run's start is built (a mixture's compression can refuse the scene only
+  // then): what a program writes about the scene before it runs waits for it. Empty: nothing.
+  std::function<void()> started;
 };
 
 /// How a run ended, beyond its numbers.

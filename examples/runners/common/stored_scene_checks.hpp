@@ -26,18 +26,33 @@ inline void check_stored_scene(CLI::App& app, const StoredValues& values, const 
       throw RuntimeError("checkpoint " + path + " refused: its scene has a value for --" + flag +
                          ", which the program does not have");
     }
-    std::string text = value;
-    for (int k = 0;; ++k) {
-      CLI::Validator* validator = nullptr;
-      try {
-        validator = option->get_validator(k);
-      } catch (const CLI::OptionNotFound&) {
-        break;
+    // A list ("[1, 1.4]", a flag that takes several values) is checked value by value.
+    std::vector<std::string> items{value};
+    if (value.size() >= 2 && value.front() == '[' && value.back() == ']') {
+      items.clear();
+      std::string item;
+      for (const char c : value.substr(1, value.size() - 2) + ",") {
+        if (c == ',') {
+          items.push_back(item);
+          item.clear();
+        } else if (c != ' ') {
+          item += c;
+        }
       }
-      // Transforms (whole numbers) come first and rewrite the text, as on the command line.
-      if (const std::string refusal = (*validator)(text); !refusal.empty()) {
-        throw RuntimeError(with_long_words_cut("checkpoint " + path + " refused: its scene's --" +
-                                               flag + ": " + refusal));
+    }
+    for (std::string text : items) {
+      for (int k = 0;; ++k) {
+        CLI::Validator* validator = nullptr;
+        try {
+          validator = option->get_validator(k);
+        } catch (const CLI::OptionNotFound&) {
+          break;
+        }
+        // Transforms (whole numbers) come first and rewrite the text, as on the command line.
+        if (const std::string refusal = (*validator)(text); !refusal.empty()) {
+          throw RuntimeError(with_long_words_cut("checkpoint " + path + " refused: its scene's --" +
+                                                 flag + ": " + refusal));
+        }
       }
     }
   }

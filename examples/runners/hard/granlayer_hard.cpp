@@ -90,8 +90,32 @@ std::string rough_fields(const HardResults& r, const HardScene& scene) {
 
 // The virial's P_zz as JSON: null under gravity, where the pressure observer takes v_z as
 // constant between a sphere's events (the lateral pressure and the plates' one stay exact).
+// A mixture's spheres reach the plates at their own radii, so the virial has no one width to
+// divide by: null too.
 std::string normal_virial(const HardResults& r, const HardScene& scene) {
-  return number_or_null(scene.vibrated() ? std::nullopt : std::optional(r.pressure_normal_virial));
+  const bool defined = !scene.vibrated() && !scene.mixture.active();
+  return number_or_null(defined ? std::optional(r.pressure_normal_virial) : std::nullopt);
+}
+
+// A mixture's sizes, packing fraction and species (null, and an empty list, for one size),
+// followed by ", ".
+std::string mixture_fields(const HardResults& r, const HardScene& scene) {
+  const programs::MixtureScene& mix = scene.mixture;
+  std::string text = "\"packing_fraction\": " + number_or_null(r.packing_fraction) +
+                     ", \"polydispersity\": " + number_or_null(mix.polydispersity) +
+                     ", \"size_distribution\": " +
+                     (mix.polydispersity ? "\"" + mix.size_distribution + "\"" : "null") +
+                     ", \"species\": [";
+  for (std::size_t k = 0; k < r.species.size(); ++k) {
+    const programs::SpeciesResult& s = r.species[k];
+    text += programs::formatted(
+        "%s{\"diameter\": %.10g, \"mass\": %.10g, \"count\": %td, \"temperature\": %.10g, "
+        "\"temperature_horizontal\": %.10g, \"temperature_vertical\": %.10g, "
+        "\"psi8_share\": %.10g}",
+        k ? ", " : "", s.diameter, s.mass, s.count, s.temperature.total,
+        s.temperature.horizontal, s.temperature.vertical, s.psi8_share);
+  }
+  return text + "], ";
 }
 
 // `record`: the JSON fields naming the library version and the effective scene.
@@ -113,7 +137,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         "\"forcing\": \"%s\", \"dissipation\": \"%s\", \"kick\": %.10g, "
         "\"kicks_per_collision\": %.10g, \"power_in\": %.10g, \"power_out\": %.10g, "
         "\"momentum\": [%.10g, %.10g, %.10g], \"velocity_kurtosis_horizontal\": %.6g, "
-        "\"velocity_kurtosis_vertical\": %.6g, %s%s%s}",
+        "\"velocity_kurtosis_vertical\": %.6g, %s%s%s%s}",
         r.n, r.density, scene.geometry.c_str(), scene.height, scene.e,
         scene.e_wall.value_or(scene.e), static_cast<unsigned long long>(scene.seed),
         scene.neighbors.c_str(), scene.skin,
@@ -129,7 +153,7 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
         scene.dissipation.c_str(), r.kick,
         scene.kicks_per_collision, r.power_in, r.power_out, r.momentum.x(), r.momentum.y(),
         r.momentum.z(), r.kurtosis_horizontal, r.kurtosis_vertical, vibrated_fields(r, scene).c_str(),
-        rough_fields(r, scene).c_str(), record.c_str()));
+        rough_fields(r, scene).c_str(), mixture_fields(r, scene).c_str(), record.c_str()));
     return;
   }
   std::printf("N = %td, rho = %.4f (%s), e = %.3g\n", r.n, r.density, scene.geometry.c_str(), scene.e);
@@ -152,6 +176,15 @@ void print(const HardResults& r, const HardScene& scene, bool json, const std::s
   std::printf("P_xy/T = %.5g +- %.2g, P_N/T = %.5g (virial %s), Psi8 = %.4f +- %.4f\n",
               r.pressure_lateral, r.pressure_lateral_error, r.pressure_normal,
               normal_virial(r, scene).c_str(), r.psi8, r.psi8_error);
+  if (r.packing_fraction) {
+    std::printf("mixture at packing fraction %.5g:\n", *r.packing_fraction);
+    for (const programs::SpeciesResult& s : r.species) {
+      std::printf("  diameter %.4g, mass %.4g: %td spheres, T = %.6g (horizontal %.6g), "
+                  "share of Psi8 %.4f\n",
+                  s.diameter, s.mass, s.count, s.temperature.total, s.temperature.horizontal,
+                  s.psi8_share);
+    }
+  }
   if (scene.vibrated()) {
     std::printf("vibrated at %.4g Hz, Gamma %.3g (A = %.4g m), g = %.4g m/s^2: T_h = %.5g, "
                 "T_z = %.5g m^2/s^2 over %.4g s\n",
@@ -208,6 +241,35 @@ int main(int argc, char** argv) {
                  "moment of inertia I = q m sigma^2 / 4 of rough spheres: q in (0, 2/3]; default "
                  "0.4 (solid sphere)")
       ->check(above_zero_up_to(2.0 / 3.0));
+  // Mixtures (hard_mixture.hpp): the unit of length is the first species' diameter (or a
+  // polydisperse layer's mean), the unit of mass a sphere of it.
+  app.add_option("--diameters", scene.mixture.diameters,
+                 "mixture: species diameters d1,d2,... in units of the first (with --fractions); "
+                 "the largest below --height")
+      ->delimiter(',')
+      ->check(programs::positive());
+  app.add_option("--fractions", scene.mixture.fractions,
+                 "mixture: number fractions x1,x2,... of the --diameters, each in (0, 1], "
+                 "summing to 1")
+      ->delimiter(',')
+      ->check(above_zero_up_to(1.0));
+  app.add_option("--masses", scene.mixture.masses,
+                 "mixture: species masses m1,m2,... in units of the first; default d^3 (same "
+                 "material)")
+      ->delimiter(',')
+      ->check(programs::positive());
+  app.add_option("--polydispersity", scene.mixture.polydispersity,
+                 "polydisperse layer: relative standard deviation of the diameters, [0, 0.5) "
+                 "uniform, [0, 0.43) normal (instead of --diameters)")
+      ->check(programs::within(0.0, 0.5));
+  app.add_option("--size-distribution", scene.mixture.size_distribution,
+                 "shape of --polydispersity: uniform, or normal cut at +-2 standard deviations; "
+                 "default uniform")
+      ->check(CLI::IsMember(programs::size_distribution_names));
+  app.add_option("--packing-fraction", scene.mixture.packing_fraction,
+                 "mixture: packing fraction eta = sum pi d^3 / 6 / V, instead of --density "
+                 "(reached by compression from random centres)")
+      ->check(above_zero_up_to(0.7405));
   app.add_option("--equilibrate", scene.equilibrate,
                  "sphere-sphere collisions before measuring; default 20 N")
       ->transform(programs::whole_number<std::int64_t>("[0, 2^63)", 0));
@@ -309,7 +371,10 @@ int main(int argc, char** argv) {
     }
     // Every refusal of the scene comes before anything is written.
     if (control.resume.empty()) programs::check_layered_start_of(programs::resolve(scene));
-    if (!scene_out.empty()) programs::write_scene_file(app, scene_out);
+    // The scene file once the start stands: a mixture's compression may still refuse it.
+    control.started = [&] {
+      if (!scene_out.empty()) programs::write_scene_file(app, scene_out);
+    };
     programs::ProgressMeter meter(stderr, programs::progress_mode(flags), "collisions");
     control.progress = &meter;
     const HardResults results = programs::run_scene(scene, control);

@@ -51,6 +51,7 @@
 #include <granlayer/forcing/make_forcing.hpp>
 #include <granlayer/forcing/random_kicks.hpp>
 #include <granlayer/geometry/density.hpp>
+#include <granlayer/init/compressed_placement.hpp>
 #include <granlayer/init/lattice_placement.hpp>
 #include <granlayer/init/velocities.hpp>
 #include <granlayer/observe/block_average.hpp>
@@ -68,6 +69,7 @@
 #include "common/start_checks.hpp"
 #include "common/stored_scene_checks.hpp"
 #include "common/trajectory_output.hpp"
+#include "hard/hard_mixture.hpp"
 #include "hard/stalled_clock.hpp"
 
 namespace granlayer::programs {
@@ -130,6 +132,8 @@ struct HardScene {
   std::optional<double> mu;
   std::optional<double> mu_wall;
   std::optional<double> inertia;
+  // Mixtures (hard_mixture.hpp): species or a polydispersity, and the packing fraction.
+  MixtureScene mixture;
 
   [[nodiscard]] double wall_restitution() const { return e_wall.value_or(e); }
   [[nodiscard]] double wall_tangential_restitution() const { return beta_wall.value_or(beta); }
@@ -168,7 +172,7 @@ struct HardScene {
     archive(n, side, density, height, e, e_wall, equilibrate, collisions, equilibrate_per_sphere,
             collisions_per_sphere, seed, geometry, neighbors, skin, tc, forcing, dissipation, kick,
             kicks_per_collision, sample_every, frequency, gamma_accel, gravity, diameter, settle,
-            time, bin, beta, beta_wall, mu, mu_wall, inertia);
+            time, bin, beta, beta_wall, mu, mu_wall, inertia, mixture);
   }
 };
 
@@ -210,6 +214,9 @@ struct HardResults {
   // (m²/s²), |mean ψ8|, the plates' power per unit area (W/m²), as granlayer-soft's --fields.
   std::vector<std::array<double, 6>> fields;
   Index bins_x = 0, bins_y = 0;
+  // Mixtures: Σ π d³/6 / V, and each species at the end (hard_mixture.hpp).
+  std::optional<double> packing_fraction;
+  std::vector<SpeciesResult> species;
   HardScene scene;                      // what ran (resolved; from the checkpoint if resumed)
   RunEnding ending;
   // Why the run measured less than it was asked to, when it ended by itself ("" when it did all).
@@ -278,6 +285,17 @@ inline std::vector<SceneEntry> scene_entries(const HardScene& s) {
     optional_number("mu-wall", s.mu_wall);
     optional_number("inertia", s.inertia);
   }
+  const auto list = [&](const char* key, const std::vector<double>& values) {
+    if (values.empty()) return;
+    std::string text = "[";
+    for (std::size_t k = 0; k < values.size(); ++k) text += (k ? ", " : "") + number(values[k]);
+    entries.push_back({key, text + "]", false});
+  };
+  list("diameters", s.mixture.diameters);
+  list("fractions", s.mixture.fractions);
+  list("masses", s.mixture.masses);
+  optional_number("polydispersity", s.mixture.polydispersity);
+  if (s.mixture.polydispersity) entries.push_back({"size-distribution", s.mixture.size_distribution, true});
   return entries;
 }
 
@@ -290,8 +308,10 @@ inline std::string scene_toml(const HardScene& s) {
   return toml;
 }
 
-template <class Neighbors, class Forcing, class Dissipation, class Collision = HardSphereCollision<>>
+template <class Neighbors, class Forcing, class Dissipation, class Collision = HardSphereCollision<>,
+          class Sizes = EqualSpheres>
 struct Measured : HardSpherePolicies {
+  using sizes = Sizes;
   using collision = Collision;
   using neighbors = Neighbors;
   using forcing = Forcing;
@@ -359,11 +379,16 @@ struct Measurement {
   }
 };
 
-// I⟨|ω − Ω|²⟩/3 of a rough engine's spheres now (run units).
+// I⟨|ω − Ω|²⟩/3 of a rough engine's spheres now (run units; a mixture's mass-weighted).
 template <class Engine>
 double rotational_temperature_of(const Engine& engine) {
-  return rotational_temperature(engine.angular_velocities(), engine.collision().inertia,
-                                engine.geometry().diameter);
+  if constexpr (Engine::mixed) {
+    return mass_weighted_rotational_temperature(engine.angular_velocities(), engine.masses(),
+                                                engine.diameters(), engine.collision().inertia);
+  } else {
+    return rotational_temperature(engine.angular_velocities(), engine.collision().inertia,
+                                  engine.geometry().diameter);
+  }
 }
 
 template <class Policies, class G>
@@ -372,9 +397,13 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   using Forcing = typename Policies::forcing;
   using Engine = EventDrivenEngine<G, Policies>;
   constexpr bool vibrated = Engine::plates_move;
+  constexpr bool mixed = Engine::mixed;
   const std::string kind = checkpoint_kind_prefix + state_kind<Engine>();
   std::optional<Engine> engine;
   Measurement m;
+  // A mixture's sizes, drawn from the seed (the same in a resumed run).
+  MixtureSizes sizes;
+  if constexpr (mixed) sizes = mixture_sizes(scene.mixture, n, scene.seed);
   if (resumed != nullptr) {
     read_run_checkpoint<HardScene>(*resumed, kind, control.resume, engine, m);
     require_state_size(control.resume, n, engine->size());
@@ -385,9 +414,19 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     }
   } else {
     Random random(scene.seed);
-    const Matrix3X<double> r = lattice_placement(geometry, n, random);
+    // A mixture cannot start on a lattice: it is compressed from random centres.
+    Matrix3X<double> r;
+    if constexpr (mixed) {
+      r = compressed_placement(geometry, sizes.diameters, random).positions;
+    } else {
+      r = lattice_placement(geometry, n, random);
+    }
     Matrix3X<double> v(3, n);
     thermal_velocities(v, start_temperature(scene), random);
+    if constexpr (mixed) {
+      // Equal kT for every sphere at the start: velocities scaled by 1/√m.
+      for (Index i = 0; i < n; ++i) v.col(i) /= std::sqrt(sizes.masses[i]);
+    }
     // The scene is resolved (see resolve()): counts, e_wall and tc are explicit.
     typename Policies::collision collision;
     // Rough spheres start with their spins at the translational temperature (equipartition).
@@ -414,10 +453,21 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
           .probe = PlateWorkMap<double>(XYBins<double>(geometry.lx, geometry.ly, *scene.bin)),
           .seed = scene.seed});
     } else {
+      if constexpr (mixed) {
+        // Spins at the translational temperature for each sphere's own moment of inertia.
+        if constexpr (Engine::spins) {
+          for (Index i = 0; i < n; ++i) {
+            spins.col(i) *= geometry.diameter /
+                            (sizes.diameters[i] * std::sqrt(sizes.masses[i]));
+          }
+        }
+      }
       engine.emplace(typename Engine::Setup{.geometry = geometry,
                                             .positions = r,
                                             .velocities = v,
                                             .angular_velocities = spins,
+                                            .diameters = sizes.diameters,
+                                            .masses = sizes.masses,
                                             .collision = collision,
                                             .options = options,
                                             .forcing = make_forcing<Forcing>(kick_options(scene)),
@@ -425,9 +475,26 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     }
   }
 
+  if (control.started) control.started();
   HardResults out;
   const std::int64_t production = scene.collisions;
   Psi8Meter<G> psi8(geometry);
+  // Ψ8 with each pair's cutoff scaled by its contact distance in a mixture.
+  auto measure_psi8 = [&](const Matrix3X<double>& positions) {
+    if constexpr (mixed) {
+      return psi8.measure(positions, sizes.diameters);
+    } else {
+      return psi8.measure(positions);
+    }
+  };
+  // The temperature: a mixture's mass-weighted, in its centre-of-mass frame.
+  auto temperature_of = [&](const Matrix3X<double>& velocities) {
+    if constexpr (mixed) {
+      return mass_weighted_temperature(velocities, sizes.masses, sizes.species, -1);
+    } else {
+      return granular_temperature(velocities);
+    }
+  };
   std::optional<TrajectoryOutput> trajectory;
   if (!control.trajectory.empty()) {
     io::TrajectoryMetadata metadata{{"program", "granlayer-hard"}, {"version", version_string()}};
@@ -445,9 +512,14 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     const std::int64_t collisions = engine->counts().collisions;
     io::TrajectoryFrame frame{.time = engine->time(), .step = collisions,
                               .positions = engine->positions()};
-    psi8.measure(frame.positions);
+    measure_psi8(frame.positions);
     frame.set_box(geometry)
         .add_vector("velocity", engine->velocities());
+    if constexpr (mixed) {
+      // The radius column OVITO and ASE read.
+      const ArrayX<double> radii = 0.5 * sizes.diameters;
+      frame.add_scalar("radius", std::vector<double>(radii.begin(), radii.end()));
+    }
     if constexpr (Engine::spins) frame.add_vector("angular_velocity", engine->angular_velocities());
     frame.add_scalar("psi8", magnitudes(psi8.per_particle()));
     // The plates' offset z_b, in σ (vibrated scenes), as granlayer-soft's frames give it.
@@ -607,7 +679,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     const PressureReading p = engine->observer().reading(engine->time(), geometry.lengths(),
                                                          geometry.diameter, PlateGeometry<G>);
     const Matrix3X<double> velocities = engine->velocities();
-    const Temperature temperature = granular_temperature(velocities);
+    const Temperature temperature = temperature_of(velocities);
     const double t = temperature.total;
     const VelocityKurtosis kurtosis = velocity_kurtosis(velocities);
     m.kurtosis_h.add(kurtosis.horizontal);
@@ -621,7 +693,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
       m.normal_plate.add(p.tensor.z() / t);
     }
     const Matrix3X<double> positions = engine->positions();
-    m.psi8.add(psi8.measure(positions).global);
+    m.psi8.add(measure_psi8(positions).global);
     m.injected += engine->energy_accounts().injected;
     m.dissipated += engine->energy_accounts().dissipated;
     if constexpr (vibrated) {
@@ -660,7 +732,10 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   if (trajectory) trajectory->close();
 
   out.n = n;
-  out.density = density_of(geometry, n);
+  // A mixture's geometry has the largest diameter, not the unit: its density is N / V.
+  out.density = mixed ? double(n) / geometry.volume() : density_of(geometry, n);
+  // One size: η = π ρ / 6 (a mixture's is set below, from its spheres).
+  out.packing_fraction = packing_fraction(out.density);
   const double span = engine->time() - m.start_time;
   if (m.measuring && span > 0) {
     out.power_in = m.injected / span;
@@ -683,7 +758,12 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
     out.energy_rotational = engine->rotational_energy();
   }
   out.max_overlap = engine->largest_overlap();
-  out.temperature = granular_temperature(engine->velocities());
+  out.temperature = temperature_of(engine->velocities());
+  if constexpr (mixed) {
+    out.packing_fraction = std::numbers::pi / 6 * sizes.diameters.cube().sum() / geometry.volume();
+    measure_psi8(out.final_positions = engine->positions());
+    out.species = species_results(engine->velocities(), psi8.per_particle(), sizes);
+  }
   out.pressure_lateral = m.lateral.mean();
   out.pressure_lateral_error = m.lateral.standard_error();
   out.pressure_normal = m.normal_plate.mean();
@@ -729,38 +809,43 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   return out;
 }
 
-template <class Neighbors, class Dissipation, class Collision, class G>
+template <class Neighbors, class Dissipation, class Collision, class Sizes, class G>
 HardResults dispatch_forcing(const G& geometry, Index n, const HardScene& scene, RunControl& control,
                              const CheckpointContents* resumed) {
-  if (scene.forcing == "global-kick") return run<Measured<Neighbors, GlobalKick, Dissipation, Collision>>(geometry, n, scene, control, resumed);
-  if (scene.forcing == "local-kick") return run<Measured<Neighbors, LocalKick, Dissipation, Collision>>(geometry, n, scene, control, resumed);
+  if (scene.forcing == "global-kick") return run<Measured<Neighbors, GlobalKick, Dissipation, Collision, Sizes>>(geometry, n, scene, control, resumed);
+  if (scene.forcing == "local-kick") return run<Measured<Neighbors, LocalKick, Dissipation, Collision, Sizes>>(geometry, n, scene, control, resumed);
   if constexpr (PlateGeometry<G>) {
-    if (scene.forcing == "hot-wall") return run<Measured<Neighbors, HotWall, Dissipation, Collision>>(geometry, n, scene, control, resumed);
+    if (scene.forcing == "hot-wall") return run<Measured<Neighbors, HotWall, Dissipation, Collision, Sizes>>(geometry, n, scene, control, resumed);
   }
   throw ParameterError("forcing", "unsupported --forcing " + scene.forcing);
 }
 
-template <class Neighbors, class Collision, class G>
+template <class Neighbors, class Collision, class Sizes, class G>
 HardResults dispatch_neighbors(const G& geometry, Index n, const HardScene& scene, RunControl& control,
                                const CheckpointContents* resumed) {
-  if constexpr (PlateGeometry<G>) {
+  // Vibrated mixtures are refused (check_mixture): only one size is built for them.
+  if constexpr (PlateGeometry<G> && !Sizes::mixed) {
     if (scene.vibrated()) return run<Vibrated<Neighbors, Collision>>(geometry, n, scene, control, resumed);
   }
-  if (scene.forcing == "none") return run<Measured<Neighbors, NoForcing, InelasticCollisions, Collision>>(geometry, n, scene, control, resumed);
+  if (scene.forcing == "none") return run<Measured<Neighbors, NoForcing, InelasticCollisions, Collision, Sizes>>(geometry, n, scene, control, resumed);
   // A global sink keeps collisions elastic and smooth: rough scenes are refused with it
   // (check_combination), and the engine refuses the pair at compile time.
   if constexpr (std::is_same_v<Collision, HardSphereCollision<>>) {
-    if (scene.dissipation == "global-sink") return dispatch_forcing<Neighbors, GlobalSink, Collision>(geometry, n, scene, control, resumed);
+    if (scene.dissipation == "global-sink") return dispatch_forcing<Neighbors, GlobalSink, Collision, Sizes>(geometry, n, scene, control, resumed);
   }
-  return dispatch_forcing<Neighbors, InelasticCollisions, Collision>(geometry, n, scene, control, resumed);
+  return dispatch_forcing<Neighbors, InelasticCollisions, Collision, Sizes>(geometry, n, scene, control, resumed);
 }
 
 template <class Collision, class G>
 HardResults dispatch_collision(const G& geometry, Index n, const HardScene& scene, RunControl& control,
                                const CheckpointContents* resumed) {
+  // Mixtures run with shell lists only (check_mixture), which keeps the programs' build short.
+  if (scene.mixture.active()) {
+    return dispatch_neighbors<ShellLists, Collision, MixedSpheres>(geometry, n, scene, control, resumed);
+  }
   return scene.neighbors == "list"
-             ? dispatch_neighbors<ShellLists, Collision>(geometry, n, scene, control, resumed)
-             : dispatch_neighbors<CellCrossing, Collision>(geometry, n, scene, control, resumed);
+             ? dispatch_neighbors<ShellLists, Collision, EqualSpheres>(geometry, n, scene, control, resumed)
+             : dispatch_neighbors<CellCrossing, Collision, EqualSpheres>(geometry, n, scene, control, resumed);
 }
 
 template <class G>
@@ -777,11 +862,28 @@ HardResults dispatch(const G& geometry, Index n, const HardScene& scene, RunCont
 inline void check_combination(const HardScene& scene) {
   const double e_wall = scene.wall_restitution();
   if (!scene.n && !scene.side) throw ParameterError("n", "give --n or --l");
-  if (scene.density == 0) {
-    throw ParameterError("density", "give --density, rho = N sigma^3 / V > 0");
-  }
   const bool slab = scene.geometry == "slab";
-  check_close_packing("--density", "value", scene.density, slab, scene.height, "--height");
+  check_mixture(scene.mixture, slab, scene.height, scene.vibrated(), scene.neighbors);
+  if (scene.mixture.packing_fraction) {
+    if (scene.density != 0) {
+      throw ParameterError("packing-fraction", "give --density or --packing-fraction, not both");
+    }
+  } else if (scene.density == 0) {
+    throw ParameterError("density", scene.mixture.active()
+                                        ? "give --density (rho = N / V) or --packing-fraction"
+                                        : "give --density, rho = N sigma^3 / V > 0");
+  } else if (scene.mixture.active()) {
+    const double eta = std::numbers::pi / 6 * scene.density * expected_mean_cube(scene.mixture);
+    if (!(scene.density > 0 && eta < 0.7405)) {
+      throw ParameterError("density", "--density " + detail::format_value(scene.density) +
+                                          ": the mixture would pack at " +
+                                          detail::format_value(eta) +
+                                          "; allowed: a packing fraction below 0.7405");
+    }
+  }
+  if (!scene.mixture.active()) {
+    check_close_packing("--density", "value", scene.density, slab, scene.height, "--height");
+  }
   if (scene.dissipation == "global-sink") {
     if (scene.forcing == "none") {
       throw ParameterError("dissipation", "--dissipation global-sink needs a --forcing (it "
@@ -904,6 +1006,14 @@ inline double side_for_n(const HardScene& scene) {
 /// alike (granlayer-sweep keys its rows on this).
 inline HardScene resolve(HardScene scene) {
   check_combination(scene);
+  // A mixture's packing fraction sets its number density: with N, from the spheres as drawn
+  // (so that the fraction is the one asked for); with L, from the distribution's ⟨d³⟩.
+  if (scene.mixture.packing_fraction) {
+    const double mean_cube = scene.n ? mixture_sizes(scene.mixture, Index(*scene.n), scene.seed).mean_cube()
+                                     : expected_mean_cube(scene.mixture);
+    scene.density = *scene.mixture.packing_fraction / (std::numbers::pi / 6 * mean_cube);
+    scene.mixture.packing_fraction.reset();
+  }
   // Given N, the side follows from the density; given L, N does (rounded). Given both (a
   // resolved scene), both stay.
   const bool slab = scene.geometry == "slab";
@@ -918,7 +1028,8 @@ inline HardScene resolve(HardScene scene) {
                                   detail::format_value(given_n) +
                                   " spheres, outside --n's range [1, 1e8]");
   }
-  const double smallest = scene.neighbors == "list" ? 3 * (1 + 2 * scene.skin) : 3;
+  const double smallest = (scene.neighbors == "list" ? 3 * (1 + 2 * scene.skin) : 3) *
+                          largest_possible_diameter(scene.mixture);
   if (!(side >= smallest * (1 + 1e-9))) {
     const std::string what = scene.n ? "--n " + std::to_string(*scene.n) + " with --density " +
                                            detail::format_value(scene.density) + ": box side "
@@ -986,6 +1097,7 @@ inline HardScene resolve(HardScene scene) {
 /// start holds the `resolved` scene's N spheres in its box. granlayer-hard checks this before it
 /// runs; granlayer-sweep lets such a point fail when it runs, reported among the others.
 inline void check_layered_start_of(const HardScene& resolved) {
+  if (resolved.mixture.active()) return;  // compressed, not layered (hard_mixture.hpp)
   const double side = *resolved.side;
   const Index n = Index(*resolved.n);
   if (resolved.geometry == "slab") {
@@ -1027,12 +1139,17 @@ inline HardResults run_scene(const HardScene& given, RunControl& control) {
   const double side = *scene.side;
   const Index n = Index(*scene.n);
   const CheckpointContents* from = resumed ? &*resumed : nullptr;
+  // A mixture's geometry has the largest diameter: it sizes the neighbour lists.
+  const double diameter =
+      scene.mixture.active() ? mixture_sizes(scene.mixture, n, scene.seed).largest() : 1.0;
   if (scene.geometry == "slab") {
-    return scene_detail::dispatch(Slab<>{.lx = side, .ly = side, .height = scene.height}, n, scene,
-                                  control, from);
+    return scene_detail::dispatch(
+        Slab<>{.lx = side, .ly = side, .height = scene.height, .diameter = diameter}, n, scene,
+        control, from);
   }
-  return scene_detail::dispatch(PeriodicBox<>{.lx = side, .ly = side, .lz = side}, n, scene,
-                                control, from);
+  return scene_detail::dispatch(
+      PeriodicBox<>{.lx = side, .ly = side, .lz = side, .diameter = diameter}, n, scene, control,
+      from);
 }
 
 /// One run to its end, with no checkpoint, progress line or resumption.
