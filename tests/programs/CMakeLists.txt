@@ -226,6 +226,12 @@ if(python_plots EQUAL 0)
     PASS_REGULAR_EXPRESSION "Psi8 rises[^\n]*\n  Psi8 bends[^\n]*\n[^\n]*P_xy/T flat[^\n]*\n.*wrote [^\n]*figure1_quick.png")
   set_tests_properties(scripts.reproduce_all PROPERTIES
     PASS_REGULAR_EXPRESSION "wrote [^\n]*figure1.png.*wrote [^\n]*figure2.png.*wrote [^\n]*figure3.png.*wrote [^\n]*figure4.png.*wrote [^\n]*figure5.png.*wrote [^\n]*figure6.png[^\n]*\n.*reproduce: all done")
+  # scripts/mixtures end to end on tiny runs: every run, the table and the plot.
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/mixtures_tiny)
+  add_test(NAME scripts.mixtures
+    COMMAND bash -c "rm -rf '${dir}' && '${PROJECT_SOURCE_DIR}/scripts/mixtures' --length 0.005 --jobs 2 --out '${dir}' --bin '$<TARGET_FILE_DIR:granlayer-hard>'")
+  set_tests_properties(scripts.mixtures PROPERTIES LABELS scripts
+    PASS_REGULAR_EXPRESSION "mixtures: [^\n]*mixture_psi8.csv and [^\n]*mixture_psi8.png")
   # scripts/accuracy end to end on tiny runs: every measurement, table and plot. It runs the
   # benchmarks, so it needs them built.
   if(GRANLAYER_BUILD_BENCHMARKS)
@@ -415,6 +421,12 @@ add_test(NAME runner.hard.mixture_species
     --e 0.9 --forcing global-kick --collisions 20000 --json)
 set_tests_properties(runner.hard.mixture_species PROPERTIES LABELS runner PASS_REGULAR_EXPRESSION
   "\"pressure_normal_virial\": null.*\"packing_fraction\": 0\\.3, \"polydispersity\": null, \"size_distribution\": null, \"species\": \\[{\"diameter\": 1, \"mass\": 1, \"count\": 100, \"temperature\": [0-9.e-]+, [^]]*{\"diameter\": 1\\.4, \"mass\": 2\\.744, \"count\": 300, ")
+# A mixture's frames carry each sphere's radius, the column OVITO and ASE read.
+set(dir ${CMAKE_CURRENT_BINARY_DIR}/mixture_trajectory)
+add_test(NAME runner.hard.mixture_trajectory_radius
+  COMMAND bash -c "rm -rf '${dir}' && mkdir -p '${dir}' && '$<TARGET_FILE:granlayer-hard>' --n 300 --density 0.5 --diameters 1,0.8 --fractions 0.5,0.5 --collisions 3000 --trajectory '${dir}/t.xyz' --every 1000 --quiet && sed -n 2p '${dir}/t.xyz' && sort -u -k 8,8 '${dir}/t.xyz' | awk 'NF == 9 { print \"radius\", $8 }'")
+set_tests_properties(runner.hard.mixture_trajectory_radius PROPERTIES LABELS runner
+  PASS_REGULAR_EXPRESSION "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:psi8:R:1.*radius 0\\.4\nradius 0\\.5\n")
 # Checkpoints of a mixture resume to the run in one piece.
 add_test(NAME runner.hard.mixture_checkpoint_resume
   COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:granlayer-hard> -DKIND=hard
