@@ -65,11 +65,13 @@ TEST_CASE("a kicked inelastic binary mixture breaks equipartition as kinetic the
     large.add(t[1] / (n / 2));
     ratio_of.add(t[0] / t[1]);
   }
-  const GranularMixture theory{
-      .mixture = {.species = {.diameters = {1.0, ratio}, .fractions = {0.5, 0.5}},
-                  .density = n / box.volume()},
-      .masses = {1.0, mass},
-      .restitution = e};
+  // Member by member: GCC 12 warns of nested designated initialisers of vectors.
+  GranularMixture theory;
+  theory.mixture.species.diameters = {1.0, ratio};
+  theory.mixture.species.fractions = {0.5, 0.5};
+  theory.mixture.density = n / box.volume();
+  theory.masses = {1.0, mass};
+  theory.restitution = e;
   const double expected = kicked_temperature_ratio(theory);
   const std::vector<double> temperatures = kicked_temperatures(theory, kick);
   CAPTURE(ratio_of.mean(), ratio_of.standard_error(), expected);

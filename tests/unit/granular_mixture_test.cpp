@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "granlayer/analysis/granular_mixture.hpp"
 
@@ -13,13 +15,25 @@ using namespace granlayer;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
+namespace {
+// Built member by member: GCC 12 takes the nested designated initialisers of vectors for
+// uninitialised reads (-Wmaybe-uninitialized).
+GranularMixture mixture_of(std::vector<double> diameters, std::vector<double> fractions,
+                           double density, std::vector<double> masses, double restitution) {
+  GranularMixture g;
+  g.mixture.species.diameters = std::move(diameters);
+  g.mixture.species.fractions = std::move(fractions);
+  g.mixture.density = density;
+  g.masses = std::move(masses);
+  g.restitution = restitution;
+  return g;
+}
+}  // namespace
+
 TEST_CASE("one species: Haff's cooling rate and the Enskog collision rate", "[analysis][mixture]") {
   for (const double e : {0.5, 0.9, 1.0}) {
     // Two labels for one species: same diameter and mass.
-    const GranularMixture g{.mixture = {.species = {.diameters = {1.3, 1.3}, .fractions = {0.4, 0.6}},
-                                        .density = 0.2},
-                            .masses = {2.0, 2.0},
-                            .restitution = e};
+    const GranularMixture g = mixture_of({1.3, 1.3}, {0.4, 0.6}, 0.2, {2.0, 2.0}, e);
     const double t = 0.7;
     const double chi = bmcsl_contact_value(g.mixture, 0, 0);
     const double nu = 4 * std::sqrt(std::numbers::pi) * 0.2 * chi * 1.3 * 1.3 * std::sqrt(t / 2.0);
@@ -32,10 +46,7 @@ TEST_CASE("one species: Haff's cooling rate and the Enskog collision rate", "[an
 
 TEST_CASE("elastic unequal species exchange no energy at equal temperatures, and do otherwise",
           "[analysis][mixture]") {
-  const GranularMixture g{.mixture = {.species = {.diameters = {1.0, 1.4}, .fractions = {0.5, 0.5}},
-                                      .density = 0.1},
-                          .masses = {1.0, 2.744},
-                          .restitution = 1.0};
+  const GranularMixture g = mixture_of({1.0, 1.4}, {0.5, 0.5}, 0.1, {1.0, 2.744}, 1.0);
   CHECK_THAT(cooling_rate(g, 0, {1.0, 1.0}), WithinAbs(0.0, 1e-14));
   CHECK_THAT(cooling_rate(g, 1, {1.0, 1.0}), WithinAbs(0.0, 1e-14));
   // The hotter species loses what the colder gains (per unit volume: n_i T_i ζ_i cancel).
@@ -46,10 +57,7 @@ TEST_CASE("elastic unequal species exchange no energy at equal temperatures, and
 }
 
 TEST_CASE("the kicked steady state balances each species' input and loss", "[analysis][mixture]") {
-  const GranularMixture g{.mixture = {.species = {.diameters = {1.0, 1.4}, .fractions = {0.3, 0.7}},
-                                      .density = 0.05},
-                          .masses = {1.0, 3.0},
-                          .restitution = 0.8};
+  const GranularMixture g = mixture_of({1.0, 1.4}, {0.3, 0.7}, 0.05, {1.0, 3.0}, 0.8);
   const double kick = 0.2;
   const std::vector<double> t = kicked_temperatures(g, kick);
   const double collisions = collision_rate(g, t);
@@ -65,6 +73,7 @@ TEST_CASE("the kicked steady state balances each species' input and loss", "[ana
                         cooling_rate(g, i, t);
     CHECK_THAT(input, WithinRel(loss, 1e-9));
   }
-  CHECK_THROWS_AS(kicked_temperature_ratio({.mixture = g.mixture, .masses = {1.0}, .restitution = 0.8}),
-                  ParameterError);
+  GranularMixture one_mass = g;
+  one_mass.masses = {1.0};
+  CHECK_THROWS_AS(kicked_temperature_ratio(one_mass), ParameterError);
 }
