@@ -15,6 +15,7 @@ granlayer_example(granlayer-tutorial-03 03_compose_event_driven.cpp --quick)
 granlayer_example(granlayer-tutorial-04 04_compose_soft.cpp --quick)
 granlayer_example(granlayer-tutorial-05 05_vibrated_event_driven.cpp --quick)
 granlayer_example(granlayer-tutorial-06 06_rough_cooling.cpp --quick)
+granlayer_example(granlayer-tutorial-07 07_binary_mixture.cpp --quick)
 
 # The runners (granlayer-hard, -soft, -sweep) and the dependencies only they need.
 if(GRANLAYER_BUILD_RUNNERS)

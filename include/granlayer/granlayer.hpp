@@ -28,6 +28,7 @@
 #include "granlayer/store/concepts.hpp"
 #include "granlayer/store/fields.hpp"
 #include "granlayer/store/particle_store.hpp"
+#include "granlayer/store/sphere_kinds.hpp"
 
 #include "granlayer/neighbor/brute_force.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
@@ -70,6 +71,7 @@
 #include "granlayer/engine/time_stepped.hpp"
 #include "granlayer/engine/time_stepped_setup.hpp"
 
+#include "granlayer/init/compressed_placement.hpp"
 #include "granlayer/init/lattice_placement.hpp"
 #include "granlayer/init/random_placement.hpp"
 #include "granlayer/init/sphere_sizes.hpp"
@@ -85,6 +87,7 @@
 #include "granlayer/observe/velocity_distribution.hpp"
 #include "granlayer/observe/xy_bins.hpp"
 
+#include "granlayer/analysis/granular_mixture.hpp"
 #include "granlayer/analysis/hard_sphere_mixture.hpp"
 #include "granlayer/analysis/homogeneous_cooling.hpp"
 #include "granlayer/analysis/three_segment_fit.hpp"
