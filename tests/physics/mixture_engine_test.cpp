@@ -115,6 +115,57 @@ TEST_CASE("a driven rough mixture's energy budget closes with its masses",
   engine.check_invariants();
 }
 
+TEST_CASE("a vibrated rough mixture under gravity closes its budget and the probe sees it",
+          "[mixture][event_driven][vibrated][rough][physics]") {
+  // With lossless pairs (e = 1, β = 1) every change of K + R + U happens at a plate, so the
+  // probe's record of the plates' work, mass-weighted, adds up to the whole change; with lossy
+  // pairs the accounts close the budget instead.
+  struct MixedShaken : Mixed {
+    using collision = RoughHardSphereCollision<double>;
+    using plates = VibratedPlates<double>;
+    using body_force = Gravity<double>;
+    using probe = PlateWorkTotals<double>;
+  };
+  const Index n = 300;
+  const Slab<> slab = square_slab_for_density<double>(n, 0.5);
+  const VibratedPlates<double> plates = VibratedPlates<double>::from_acceleration(3, 0.5, 1.0);
+  for (const double e : {1.0, 0.85}) {
+    CAPTURE(e);
+    Random random(12);
+    const Matrix3X<double> r = lattice_placement(slab, n, random);
+    Matrix3X<double> v(3, n), w(3, n);
+    thermal_velocities(v, 1.0, random);
+    thermal_velocities(w, 4.0, random);
+    const RoughHardSphereCollision<> rule{.restitution = e, .wall_restitution = 0.8,
+                                          .tangential_restitution = e == 1 ? 1.0 : 0.2,
+                                          .wall_tangential_restitution = 0.1,
+                                          .friction = e == 1 ? 1e300 : 0.3,
+                                          .wall_friction = 0.3};
+    EventDrivenEngine<Slab<>, MixedShaken> engine(
+        {.geometry = slab, .positions = r, .velocities = v, .angular_velocities = w,
+         .diameters = two_sizes(n, 1.0, 0.7), .collision = rule,
+         .options = {.tc_duration = 1e-4}, .plates = plates,
+         .body_force = Gravity<double>{.acceleration = 1.0}});
+    engine.start_measurement();
+    const auto energy = [&] {
+      return engine.kinetic_energy() + engine.rotational_energy() + engine.potential_energy();
+    };
+    const double e0 = energy();
+    engine.run_until(15.0);
+    const double e1 = energy();
+    const auto accounts = engine.energy_accounts();
+    const double throughput = accounts.injected + accounts.dissipated + std::abs(e0);
+    CHECK(accounts.injected > 0);
+    CHECK(std::abs(e1 - e0 - (accounts.injected - accounts.dissipated + accounts.lifted)) <
+          1e-10 * throughput);
+    if (e == 1) {
+      const auto& probe = engine.probe();
+      CHECK(std::abs(probe.work(0) + probe.work(1) - (e1 - e0)) < 1e-10 * throughput);
+    }
+    engine.check_invariants();
+  }
+}
+
 TEST_CASE("pair kicks share one impulse between unequal masses: momentum stays put",
           "[mixture][event_driven][physics]") {
   struct MixedKicked : Mixed {
