@@ -38,6 +38,12 @@ struct MixtureScene {
 
   [[nodiscard]] bool active() const { return !diameters.empty() || polydispersity.has_value(); }
   [[nodiscard]] bool species() const { return !diameters.empty(); }
+  /// The continuous spread (polydispersity given).
+  [[nodiscard]] Polydispersity polydispersity_spread() const {
+    return {.polydispersity = *polydispersity,
+            .shape = size_distribution == "normal" ? SizeDistribution::normal
+                                                   : SizeDistribution::uniform};
+  }
   /// The species in units of the first.
   [[nodiscard]] SpeciesMix species_mix() const {
     SpeciesMix mix{.diameters = diameters, .fractions = fractions};
@@ -59,6 +65,7 @@ struct MixtureSizes {
   ArrayX<double> diameters, masses;
   std::vector<int> species;                // per sphere (a polydisperse layer: all 0)
   std::vector<double> species_diameters;   // per species (polydisperse: the mean, 1)
+  std::vector<Index> counts;               // spheres per species
   [[nodiscard]] double largest() const { return diameters.maxCoeff(); }
   [[nodiscard]] double mean_cube() const { return diameters.cube().mean(); }
 };
@@ -70,6 +77,7 @@ inline MixtureSizes mixture_sizes(const MixtureScene& mix, Index n, std::uint64_
   if (mix.species()) {
     const SpeciesMix species = mix.species_mix();
     out.species = species_of_spheres(species, n, random);
+    out.counts = species_counts(species, n);
     out.diameters = diameters_of(species, out.species);
     out.species_diameters = species.diameters;
     if (mix.masses.empty()) {
@@ -81,13 +89,11 @@ inline MixtureSizes mixture_sizes(const MixtureScene& mix, Index n, std::uint64_
       }
     }
   } else {
-    const SizeDistribution shape = mix.size_distribution == "normal" ? SizeDistribution::normal
-                                                                      : SizeDistribution::uniform;
-    out.diameters = polydisperse_diameters({.polydispersity = *mix.polydispersity, .shape = shape},
-                                           n, random);
+    out.diameters = polydisperse_diameters(mix.polydispersity_spread(), n, random);
     out.masses = out.diameters.cube();
     out.species.assign(std::size_t(n), 0);
     out.species_diameters = {1.0};
+    out.counts = {n};
   }
   return out;
 }
@@ -113,10 +119,7 @@ inline double largest_possible_diameter(const MixtureScene& mix) {
     return *std::max_element(species.diameters.begin(), species.diameters.end());
   }
   if (!mix.polydispersity) return 1;
-  const double spread = mix.size_distribution == "normal"
-                            ? 2 * Polydispersity::normal_width_per_deviation()
-                            : std::sqrt(3.0);
-  return 1 + spread * *mix.polydispersity;
+  return mix.polydispersity_spread().largest_diameter();
 }
 
 /// Contradictory or impossible mixture flags, refused by name before anything runs.
@@ -170,10 +173,7 @@ inline void check_mixture(const MixtureScene& mix, bool slab, double height, boo
       throw ParameterError("masses", "--masses are per species; a polydisperse layer's masses "
                                      "are d³");
     }
-    Polydispersity{.polydispersity = *mix.polydispersity,
-                   .shape = mix.size_distribution == "normal" ? SizeDistribution::normal
-                                                              : SizeDistribution::uniform}
-        .validate();
+    mix.polydispersity_spread().validate();
   }
   if (vibrated) {
     throw ParameterError("forcing", "--forcing vibrated takes spheres of one size; mixtures run "
@@ -200,41 +200,19 @@ inline void check_mixture(const MixtureScene& mix, bool slab, double height, boo
   }
 }
 
-/// m_i |v_i − V|² averaged as granular_temperature's parts, V the centre-of-mass velocity, over
-/// the spheres of `species` label `which` (all spheres when `which` < 0).
-inline Temperature mass_weighted_temperature(const Matrix3X<double>& velocities,
-                                             const ArrayX<double>& masses,
-                                             const std::vector<int>& species, int which) {
-  const Index n = velocities.cols();
-  Vec3<double> momentum = Vec3<double>::Zero();
-  for (Index i = 0; i < n; ++i) momentum += masses[i] * velocities.col(i);
-  const Vec3<double> mean = momentum / masses.sum();
-  Vec3<double> squares = Vec3<double>::Zero();
-  Index count = 0;
-  for (Index i = 0; i < n; ++i) {
-    if (which >= 0 && species[std::size_t(i)] != which) continue;
-    squares += masses[i] * (velocities.col(i) - mean).cwiseAbs2();
-    ++count;
+/// The mixture's temperature: Σ_k (N_k/N) T_k of its species' (sphere_mass_temperatures).
+inline Temperature mixture_temperature(const std::vector<Temperature>& species,
+                                       const MixtureSizes& sizes) {
+  Temperature t;
+  const double n = double(sizes.diameters.size());
+  for (std::size_t k = 0; k < species.size(); ++k) {
+    if (sizes.counts[k] == 0) continue;  // its temperature is NaN
+    const double share = double(sizes.counts[k]) / n;
+    t.total += share * species[k].total;
+    t.horizontal += share * species[k].horizontal;
+    t.vertical += share * species[k].vertical;
   }
-  if (count == 0) return {};
-  const Vec3<double> per_axis = squares / double(count);
-  return {per_axis.sum() / 3.0, 0.5 * (per_axis.x() + per_axis.y()), per_axis.z()};
-}
-
-/// Σ q m_i d_i² |ω_i − Ω|² / (12 N), Ω the mean spin: a mixture's rotational temperature.
-inline double mass_weighted_rotational_temperature(const Matrix3X<double>& angular_velocities,
-                                                   const ArrayX<double>& masses,
-                                                   const ArrayX<double>& diameters,
-                                                   double inertia) {
-  const Index n = angular_velocities.cols();
-  if (n == 0) return 0;
-  const Vec3<double> mean = angular_velocities.rowwise().mean();
-  double sum = 0;
-  for (Index i = 0; i < n; ++i) {
-    sum += inertia * masses[i] * diameters[i] * diameters[i] / 4 *
-           (angular_velocities.col(i) - mean).squaredNorm();
-  }
-  return sum / (3.0 * double(n));
+  return t;
 }
 
 /// What a run reports of one species.
@@ -258,9 +236,10 @@ inline std::vector<SpeciesResult> species_results(const Matrix3X<double>& veloci
   std::complex<double> total = 0.0;
   const Index n = velocities.cols();
   std::vector<double> mass_sums(kinds, 0.0);
+  const std::vector<Temperature> temperatures =
+      sphere_mass_temperatures(velocities, sizes.species, sizes.masses, kinds);
   for (Index i = 0; i < n; ++i) {
     const auto k = std::size_t(sizes.species[std::size_t(i)]);
-    ++out[k].count;
     mass_sums[k] += sizes.masses[i];
     if (!psi8.empty()) {
       sums[k] += psi8[std::size_t(i)];
@@ -271,8 +250,10 @@ inline std::vector<SpeciesResult> species_results(const Matrix3X<double>& veloci
       std::abs(total) > 0 ? total / std::abs(total) : std::complex<double>(1.0);
   for (std::size_t k = 0; k < kinds; ++k) {
     out[k].diameter = sizes.species_diameters[k];
+    out[k].count = sizes.counts[k];
     out[k].mass = out[k].count > 0 ? mass_sums[k] / double(out[k].count) : 0.0;
-    out[k].temperature = mass_weighted_temperature(velocities, sizes.masses, sizes.species, int(k));
+    // An empty species reports zeros rather than the NaN JSON cannot hold.
+    if (out[k].count > 0) out[k].temperature = temperatures[k];
     out[k].psi8_share = n > 0 ? std::real(sums[k] * std::conj(phase)) / double(n) : 0.0;
   }
   return out;

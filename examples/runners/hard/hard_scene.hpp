@@ -383,8 +383,8 @@ struct Measurement {
 template <class Engine>
 double rotational_temperature_of(const Engine& engine) {
   if constexpr (Engine::mixed) {
-    return mass_weighted_rotational_temperature(engine.angular_velocities(), engine.masses(),
-                                                engine.diameters(), engine.collision().inertia);
+    return rotational_temperature(engine.angular_velocities(), engine.collision().inertia,
+                                  engine.diameters(), engine.masses());
   } else {
     return rotational_temperature(engine.angular_velocities(), engine.collision().inertia,
                                   engine.geometry().diameter);
@@ -490,7 +490,9 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   // The temperature: a mixture's mass-weighted, in its centre-of-mass frame.
   auto temperature_of = [&](const Matrix3X<double>& velocities) {
     if constexpr (mixed) {
-      return mass_weighted_temperature(velocities, sizes.masses, sizes.species, -1);
+      return mixture_temperature(sphere_mass_temperatures(velocities, sizes.species, sizes.masses,
+                                                          sizes.species_diameters.size()),
+                                 sizes);
     } else {
       return granular_temperature(velocities);
     }
@@ -760,7 +762,7 @@ HardResults run(const G& geometry, Index n, HardScene scene, RunControl& control
   out.max_overlap = engine->largest_overlap();
   out.temperature = temperature_of(engine->velocities());
   if constexpr (mixed) {
-    out.packing_fraction = std::numbers::pi / 6 * sizes.diameters.cube().sum() / geometry.volume();
+    out.packing_fraction = packing_fraction(sizes.diameters, geometry.volume());
     measure_psi8(out.final_positions = engine->positions());
     out.species = species_results(engine->velocities(), psi8.per_particle(), sizes);
   }

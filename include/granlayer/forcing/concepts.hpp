@@ -32,6 +32,7 @@ namespace granlayer {
 /// | `ctx.velocity(i)`    | `Vec3<S>`   | current velocity of sphere i                       |
 /// | `ctx.kick(i, dv)`    | —           | v_i += dv, and i's future events are re-predicted  |
 /// | `ctx.random()`       | `Random&`   | the run's generator                                |
+/// | `ctx.mass(i)`        | `double`    | optional: m_i, where spheres differ (a mixture)    |
 template <class E>
 concept KickContext = requires(E ctx, Index i, const Vec3<typename E::scalar_type>& dv) {
   typename E::scalar_type;
@@ -40,6 +41,19 @@ concept KickContext = requires(E ctx, Index i, const Vec3<typename E::scalar_typ
   ctx.kick(i, dv);
   { ctx.random() } -> std::same_as<Random&>;
 };
+
+/// m_i from a context that tells it, 1 from one whose spheres are all alike: a kick that
+/// shares an impulse between unequal masses reads its masses through this.
+template <class Context>
+[[nodiscard]] double mass_in(const Context& ctx, Index i) {
+  if constexpr (requires { ctx.mass(i); }) {
+    return ctx.mass(i);
+  } else {
+    (void)ctx;
+    (void)i;
+    return 1.0;
+  }
+}
 
 template <class F, class E>
 concept EventForcing = KickContext<E> && requires(F f, E& ctx, Index i, Index j, int plate) {

@@ -14,6 +14,7 @@
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
+#include "granlayer/forcing/concepts.hpp"
 #include "granlayer/forcing/random_kicks.hpp"
 
 namespace granlayer {
@@ -43,13 +44,13 @@ class HotWall {
   template <class Context>
   void after_wall_collision(Context& ctx, Index i, int) {
     if (owed_) {
-      ctx.kick(i, pending_ / mass_of(ctx, i));
+      ctx.kick(i, pending_ / mass_in(ctx, i));
       owed_ = false;
       return;
     }
     const Vec3<double> dv(kick_ * ctx.random().normal(), kick_ * ctx.random().normal(), 0);
     ctx.kick(i, dv);
-    pending_ = -dv * mass_of(ctx, i);
+    pending_ = -dv * mass_in(ctx, i);
     owed_ = true;
   }
 
@@ -66,15 +67,6 @@ class HotWall {
   }
 
  private:
-  template <class Context>
-  static double mass_of(const Context& ctx, Index i) {
-    if constexpr (requires { ctx.mass(i); }) {
-      return ctx.mass(i);
-    } else {
-      return 1.0;
-    }
-  }
-
   double kick_;
   bool owed_ = false;
   Vec3<double> pending_ = Vec3<double>::Zero();

@@ -20,6 +20,7 @@
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
+#include "granlayer/forcing/concepts.hpp"
 
 namespace granlayer {
 
@@ -79,16 +80,11 @@ class PairKicking {
     Random& random = ctx.random();
     const Vec3<double> dv(options_.kick * random.normal(), options_.kick * random.normal(),
                           options_.kick * random.normal());
-    if constexpr (requires { ctx.mass(a); }) {
-      // Unequal masses share one impulse, so momentum stays conserved: each sphere takes the
-      // share of dv an equal pair would, 2μ/m (1 for equal masses).
-      const double total = ctx.mass(a) + ctx.mass(b);
-      ctx.kick(a, dv * (2 * ctx.mass(b) / total));
-      ctx.kick(b, -dv * (2 * ctx.mass(a) / total));
-    } else {
-      ctx.kick(a, dv);
-      ctx.kick(b, -dv);
-    }
+    // Unequal masses share one impulse, so momentum stays conserved: each sphere takes the
+    // share of dv an equal pair would, 2μ/m (exactly 1 for equal masses).
+    const double m_a = mass_in(ctx, a), m_b = mass_in(ctx, b);
+    ctx.kick(a, dv * (2 * m_b / (m_a + m_b)));
+    ctx.kick(b, -dv * (2 * m_a / (m_a + m_b)));
   }
 
   /// A uniformly random sphere other than i and j (−1: no sphere; there must be one left).

@@ -19,13 +19,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include "granlayer/core/error.hpp"
 #include "granlayer/core/random.hpp"
 #include "granlayer/core/types.hpp"
 #include "granlayer/geometry/concepts.hpp"
+#include "granlayer/init/sphere_sizes.hpp"
 #include "granlayer/neighbor/cell_grid.hpp"
 #include "granlayer/neighbor/pairs_within.hpp"
 
@@ -49,11 +49,6 @@ struct CompressedPlacement {
 };
 
 namespace detail {
-
-// Σ π d³/6 over the volume.
-inline double packing_fraction_of(const ArrayX<double>& diameters, double volume) {
-  return std::numbers::pi / 6 * diameters.cube().sum() / volume;
-}
 
 // True when no pair of spheres of `diameters` at centres `r` is closer than its contact
 // distance.
@@ -108,7 +103,7 @@ CompressedPlacement compressed_placement(const G& geometry, const ArrayX<double>
                                           "] (the geometry's diameter bounds them)");
   }
   const double volume = lengths.prod();
-  const double target = detail::packing_fraction_of(diameters, volume);
+  const double target = packing_fraction(diameters, volume);
   if (target > 0.7405) {
     throw ParameterError("diameters", "granlayer: the spheres' packing fraction " +
                                           detail::format_value(target) +

@@ -142,6 +142,14 @@ struct Polydispersity {
     return shape == SizeDistribution::uniform ? 0.5 : 0.43;
   }
 
+  /// The largest diameter a draw can give, in units of the mean: 1 + √3 δ (uniform), 1 + 2s
+  /// (normal, cut at ±2 s).
+  [[nodiscard]] double largest_diameter() const {
+    return 1 + polydispersity * (shape == SizeDistribution::uniform
+                                     ? std::sqrt(3.0)
+                                     : 2 * normal_width_per_deviation());
+  }
+
   /// Throws ParameterError naming "polydispersity" for δ outside its range.
   void validate() const {
     const bool uniform = shape == SizeDistribution::uniform;
